@@ -1,9 +1,24 @@
-"""Ready-built spindles."""
+"""Ready-built spindles: the library's reference spindles and the thesis's cases read literally."""
 
-from spindlekit.assemblies.drill_spindle import drill_spindle, drill_spindle_modified
+from spindlekit.assemblies.drill_spindle import (drill_spindle, drill_spindle_modified, drill_spindle_modified_thesis,
+                                                 drill_spindle_thesis)
 from spindlekit.assemblies.maxmill import maxmill
 
-#: Assemblies the command line knows by name.
-CATALOGUE = {"maxmill": maxmill, "drill_spindle": drill_spindle, "drill_spindle_modified": drill_spindle_modified}
 
-__all__ = ["CATALOGUE", "drill_spindle", "drill_spindle_modified", "maxmill"]
+def maxmill_thesis(**options):
+    """:func:`maxmill` with ``variant="thesis"`` (for the command line catalogue)."""
+    return maxmill(variant="thesis", **options)
+
+
+#: Assemblies the command line knows by name.
+CATALOGUE = {
+    "maxmill": maxmill,
+    "maxmill_thesis": maxmill_thesis,
+    "drill_spindle": drill_spindle,
+    "drill_spindle_modified": drill_spindle_modified,
+    "drill_spindle_thesis": drill_spindle_thesis,
+    "drill_spindle_modified_thesis": drill_spindle_modified_thesis,
+}
+
+__all__ = ["CATALOGUE", "drill_spindle", "drill_spindle_modified", "drill_spindle_modified_thesis",
+           "drill_spindle_thesis", "maxmill", "maxmill_thesis"]

@@ -55,6 +55,28 @@ bearing keeps its own tilt stiffness. Bearing damping: 500 N s/m radially
 and a loss factor of 0.02 on the contact stiffnesses (the hysteresis of the
 lubricated contacts, the only damping of the single bearing's tilt).
 
+The thesis variant
+------------------
+``drill_spindle(variant="thesis")`` reproduces the boundary conditions of the
+thesis's 3-D models (sec. 3.3.4, l. 4837: "the outer races of the bearings
+are fixed while the inner races are allowed to rotate with the spindle"):
+each bearing is its rings bonded to the shaft over the seat and held at the
+outer surface (:meth:`Bearing.solid_ring`; a 62/28 deep-groove bearing's
+rings, 28/58 mm, 16 mm wide, on the 28 mm shaft), so that the seat resists
+tilt as a clamped ring does. The figure with the spindle's dimensions was
+lost in the text extraction (l. 4736-4748); the variant keeps the library's
+dimensions except one: the splined top is 180 mm long (140 mm in the
+library), the length that puts the original spindle's lowest mode at the
+3-D model's 289 Hz (Table 3.11). Everything else follows from it -- the
+modified spindle's lowest mode, the tool-side modes, the lobes -- and is
+compared with the thesis on the validation page. No bearing damping (the
+thesis neglects it); the parts' loss factor is 0.04, a damping ratio of
+0.02 as in the drill spindle's lobes (sec. 4.5.2).
+
+In both variants the lowest mode is not the one the tool tip feels most:
+``spindlekit modes drill_spindle`` lists each mode's share of the tool-tip
+receptance (:class:`spindlekit.results.ToolTipModes`).
+
 Building your own topology
 --------------------------
 This module is the example to copy: segments are added from the top down,
@@ -72,6 +94,7 @@ from __future__ import annotations
 import math
 
 from spindlekit import checks
+from spindlekit.errors import ParameterError
 from spindlekit.model.assembly import Assembly
 from spindlekit.components import BeamSegment, Bearing, Material
 
@@ -101,6 +124,13 @@ TOOL_INSERTION = 0.030
 LOWER_BEARING_HEIGHT = 0.012
 #: Spacing of the added bearing above the lower one, m.
 BEARING_SPACING = 0.090
+#: The thesis variant's seats: a 62/28 bearing's rings (bore, outside diameter, width), m.
+THESIS_RING = (0.028, 0.058, 0.016)
+#: The thesis variant's splined top, m: set from the 3-D model's lowest mode (Table 3.11, 289 Hz).
+THESIS_SPLINE_LENGTH = 0.180
+#: The thesis variant's structural loss factor: damping ratio 0.02 (sec. 4.5.2).
+THESIS_LOSS_FACTOR = 0.04
+VARIANTS = ("library", "thesis")
 
 
 def ball_bearing_tilt_stiffness(axial_stiffness: float, pitch_diameter: float) -> float:
@@ -128,12 +158,14 @@ def _bearing(name: str, preload: float, damping: float, loss_factor: float) -> B
 def drill_spindle(
     modified: bool = False,
     *,
+    variant: str = "library",
     tool_overhang: float = TOOL[0] - TOOL_INSERTION,
     bearing_spacing: float = BEARING_SPACING,
     preload: float = PRELOAD,
-    bearing_damping: float = BEARING_DAMPING,
-    bearing_loss_factor: float = BEARING_LOSS_FACTOR,
-    loss_factor: float = LOSS_FACTOR,
+    bearing_damping: float | None = None,
+    bearing_loss_factor: float | None = None,
+    loss_factor: float | None = None,
+    spline_length: float | None = None,
     element_length: float = 0.010,
 ) -> Assembly:
     """The bench drill spindle with a 12 mm end mill (module notes), original or modified.
@@ -143,6 +175,11 @@ def drill_spindle(
     modified
         ``False``: the original spindle on one bearing; ``True``: with the
         added bearing ``bearing_spacing`` above it in a collar.
+    variant
+        ``"library"``: single-row ball bearings at one station each, tilt
+        resisted by the ball set. ``"thesis"``: the thesis's 3-D boundary
+        conditions, the bearings' rings bonded over the seat and held (see
+        the module notes).
     tool_overhang
         Length of the tool out of the collet, m (53 mm: an 83 mm end mill held over 30 mm).
     bearing_spacing
@@ -150,11 +187,14 @@ def drill_spindle(
     preload
         Axial preload of each bearing, N.
     bearing_damping
-        Radial viscous damping of each bearing, N s/m.
+        Radial viscous damping of each bearing, N s/m (library 500, thesis 0).
     bearing_loss_factor
-        Structural loss factor of the bearings' stiffnesses (radial and tilt).
+        Structural loss factor of the bearings' stiffnesses, radial and tilt
+        (library 0.02, thesis 0).
     loss_factor
-        Structural loss factor of the shaft, chuck and tool.
+        Structural loss factor of the shaft, chuck and tool (library 0.01, thesis 0.04).
+    spline_length
+        Length of the splined top, m (library 140 mm, thesis 180 mm).
     element_length
         Largest FE element, m.
 
@@ -173,7 +213,19 @@ def drill_spindle(
     """
     owner = "drill_spindle"
     if not isinstance(modified, bool):
-        raise ValueError(f"{owner}: parameter 'modified' must be True or False, got {modified!r}")
+        raise ParameterError(f"{owner}: parameter 'modified' must be True or False, got {modified!r}")
+    if variant not in VARIANTS:
+        raise ParameterError(f"{owner}: parameter 'variant' must be one of {VARIANTS}, got {variant!r}")
+    thesis = variant == "thesis"
+    if bearing_damping is None:
+        bearing_damping = 0.0 if thesis else BEARING_DAMPING
+    if bearing_loss_factor is None:
+        bearing_loss_factor = 0.0 if thesis else BEARING_LOSS_FACTOR
+    if loss_factor is None:
+        loss_factor = THESIS_LOSS_FACTOR if thesis else LOSS_FACTOR
+    if spline_length is None:
+        spline_length = THESIS_SPLINE_LENGTH if thesis else SPLINE[0]
+    checks.positive(owner, "spline_length", spline_length)
     checks.open_interval(owner, "tool_overhang", tool_overhang, 0.0, 0.150)
     reach = SOCKET[0] + BODY[0] - LOWER_BEARING_HEIGHT
     checks.open_interval(owner, "bearing_spacing", bearing_spacing, 0.0, reach)
@@ -187,8 +239,9 @@ def drill_spindle(
         return BeamSegment(name, length, outer, inner, material.replace(loss_factor=loss_factor),
                            elements=elements(length))
 
-    asm = Assembly("drill_spindle_modified" if modified else "drill_spindle")
-    spline = asm.add(segment("spindle_spline", SPLINE, STEEL))
+    name = "drill_spindle_modified" if modified else "drill_spindle"
+    asm = Assembly(f"{name}_thesis" if thesis else name)
+    spline = asm.add(segment("spindle_spline", (spline_length,) + SPLINE[1:], STEEL))
     body = asm.add(segment("spindle_body", BODY, STEEL))
     socket = asm.add(segment("spindle_socket", SOCKET, STEEL))
     arbor = asm.add(segment("arbor", ARBOR, STEEL))
@@ -201,19 +254,21 @@ def drill_spindle(
     asm.connect(arbor.b, chuck.a, name="arbor/chuck")
     asm.connect(chuck.b, tool.a, overlap=TOOL_INSERTION, name="chuck/tool")
 
-    def seat(height: float):
-        """The shaft port ``height`` above the spindle nose."""
+    def mount(bearing: Bearing, height: float) -> None:
+        """Seat the bearing ``height`` (its centre) above the spindle nose."""
         beam, from_b = (socket, height) if height <= SOCKET[0] else (body, height - SOCKET[0])
-        d = beam.length - from_b
-        if d <= 1e-9:
-            return beam.a
-        return beam.b if d >= beam.length - 1e-9 else beam.station(d)
+        for own, station in zip(bearing.shaft_ports, bearing.seat_ports(beam, beam.length - from_b)):
+            asm.connect(own, station)
 
-    lower = asm.add(_bearing("lower_bearing", preload, bearing_damping, bearing_loss_factor))
-    asm.connect(lower.shaft, seat(LOWER_BEARING_HEIGHT))
+    def make(name: str) -> Bearing:
+        if thesis:
+            return Bearing.solid_ring(name, *THESIS_RING, STEEL, damping=bearing_damping,
+                                      loss_factor=bearing_loss_factor)
+        return _bearing(name, preload, bearing_damping, bearing_loss_factor)
+
+    mount(asm.add(make("lower_bearing")), LOWER_BEARING_HEIGHT)
     if modified:
-        upper = asm.add(_bearing("upper_bearing", preload, bearing_damping, bearing_loss_factor))
-        asm.connect(upper.shaft, seat(LOWER_BEARING_HEIGHT + bearing_spacing))
+        mount(asm.add(make("upper_bearing")), LOWER_BEARING_HEIGHT + bearing_spacing)
     asm.default_cuts = [asm.connection("chuck/tool"), asm.connection("socket/arbor")]
     asm.tool_tip = tool.b
     return asm
@@ -222,3 +277,13 @@ def drill_spindle(
 def drill_spindle_modified(**options) -> Assembly:
     """:func:`drill_spindle` with ``modified=True`` (for the command line catalogue)."""
     return drill_spindle(True, **options)
+
+
+def drill_spindle_thesis(**options) -> Assembly:
+    """:func:`drill_spindle` with ``variant="thesis"`` (for the command line catalogue)."""
+    return drill_spindle(False, variant="thesis", **options)
+
+
+def drill_spindle_modified_thesis(**options) -> Assembly:
+    """:func:`drill_spindle` with ``modified=True, variant="thesis"`` (for the command line catalogue)."""
+    return drill_spindle(True, variant="thesis", **options)

@@ -8,7 +8,8 @@ on the same protocol works wherever these do.
 from spindlekit.components.absorber import Absorber
 from spindlekit.components.actuator import Actuator, Controller, PDController
 from spindlekit.components.beam import BeamSegment, Section, TaperedSection, cowper_shear_coefficient
-from spindlekit.components.bearing import Bearing, BearingGeometry, radial_stiffness_from_geometry
+from spindlekit.components.bearing import (Bearing, BearingGeometry, RingGeometry, radial_stiffness_from_geometry,
+                                           ring_radial_stiffness, ring_shear_tilt_stiffness, seat_foundation)
 from spindlekit.components.bearing_contact import BallContact, HertzianContactForce
 from spindlekit.components.bearing_set import BearingSet
 from spindlekit.components.clamp import Clamp
@@ -40,10 +41,14 @@ __all__ = [
     "MeasuredReceptance",
     "PDController",
     "RigidDisk",
+    "RingGeometry",
     "STEEL",
     "Section",
     "Shaft",
     "TaperedSection",
     "cowper_shear_coefficient",
     "radial_stiffness_from_geometry",
+    "ring_radial_stiffness",
+    "ring_shear_tilt_stiffness",
+    "seat_foundation",
 ]

@@ -9,9 +9,11 @@ from typing import Any, Collection, Sequence
 import numpy as np
 
 from spindlekit import checks
-from spindlekit.errors import ParameterError, ParameterTypeError
+from spindlekit.errors import ParameterError, ParameterTypeError, UnsupportedError
 from spindlekit.model.component import Component
 from spindlekit.model.ports import Port
+
+from .materials import STEEL, Material
 
 #: Constant of the radial-stiffness formula (thesis eq. 3.15), SI units.
 RADIAL_STIFFNESS_CONSTANT = 1.77236e7
@@ -54,6 +56,91 @@ class BearingGeometry:
     ball_diameter: float
     contact_angle_deg: float
     preload: float
+
+
+@dataclass(frozen=True)
+class RingGeometry:
+    """A bearing's rings as one solid annulus: fitted on the shaft over ``width``, held at its outer surface.
+
+    ``bore`` is the inner diameter (the shaft's seat), ``outer_diameter``
+    the outer race's, both m; ``width`` m.
+    """
+
+    bore: float
+    outer_diameter: float
+    width: float
+    material: Material
+
+
+def ring_radial_stiffness(bore: float, outer_diameter: float, material: Material) -> float:
+    """Radial stiffness per unit length of a bonded annulus held at its outer surface, N/m per m.
+
+    A rigid core of radius ``a`` (the shaft) bonded in an elastic annulus
+    ``a < r < b`` whose outer surface is held, moved sideways by ``delta``,
+    in plane strain: the first-harmonic Lame-Michell field (displacements
+    ``f(r) cos(theta)``, ``g(r) sin(theta)`` built from ``r^2``, ``1``,
+    ``ln r`` and ``r^-2``) meeting ``f = delta``, ``g = -delta`` at ``a``
+    and ``f = g = 0`` at ``b`` gives the force per unit length ``k' delta``,
+
+        k' = 8 pi G (1 - nu) (3 - 4 nu) / ((3 - 4 nu)^2 ln(b/a) - (b^2 - a^2) / (b^2 + a^2)),
+
+    ``G`` the shear modulus and ``nu`` Poisson's ratio (checked against a
+    plane-strain finite-element model of the annulus in the tests).
+
+    Examples
+    --------
+    The rings of a 6205 bearing (25 mm bore, 52 mm outside), steel:
+
+    >>> round(ring_radial_stiffness(0.025, 0.052, STEEL) / 1e12, 3)
+    1.463
+    """
+    owner = "ring_radial_stiffness"
+    bore = checks.positive(owner, "bore", bore)
+    outer_diameter = checks.positive(owner, "outer_diameter", outer_diameter)
+    if outer_diameter <= bore:
+        raise ParameterError(f"{owner}: parameter 'outer_diameter' ({outer_diameter!r}) must exceed 'bore' ({bore!r})")
+    nu, g = material.poisson_ratio, material.shear_modulus
+    ratio = outer_diameter / bore
+    kolosov = 3.0 - 4.0 * nu
+    return (8.0 * math.pi * g * (1.0 - nu) * kolosov
+            / (kolosov**2 * math.log(ratio) - (ratio**2 - 1.0) / (ratio**2 + 1.0)))
+
+
+def ring_shear_tilt_stiffness(bore: float, outer_diameter: float, width: float, material: Material) -> float:
+    """Moment stiffness of a bonded annulus, held at its outer surface, against the shaft section's tilt, N m/rad.
+
+    Tilting the shaft's section by ``theta`` moves its surface axially by
+    ``a theta cos(phi)``; the annulus ``a < r < b`` takes it in antiplane
+    shear, ``u_z = (A r + B / r) cos(phi)`` (harmonic, zero at ``b``), and
+    the shear tractions on the shaft sum to the moment
+    ``pi G w a^2 (a^2 + b^2) / (b^2 - a^2) theta`` over the width ``w``.
+    It adds to the tilt stiffness ``k' w^3 / 12`` of the radial foundation
+    (:func:`ring_radial_stiffness`, :func:`seat_foundation`).
+    """
+    owner = "ring_shear_tilt_stiffness"
+    a = checks.positive(owner, "bore", bore) / 2.0
+    b = checks.positive(owner, "outer_diameter", outer_diameter) / 2.0
+    width = checks.positive(owner, "width", width)
+    if b <= a:
+        raise ParameterError(f"{owner}: parameter 'outer_diameter' ({outer_diameter!r}) must exceed 'bore' ({bore!r})")
+    return math.pi * material.shear_modulus * width * a * a * (a * a + b * b) / (b * b - a * a)
+
+
+def seat_foundation(width: float) -> np.ndarray:
+    """Shape matrix of a uniform radial foundation over a seat, per unit of total stiffness.
+
+    ``k * seat_foundation(w)`` is the stiffness, on the DOFs ``(u, theta)``
+    of the seat's rear and front edges (``theta = du/dz``), of a foundation
+    of total stiffness ``k`` spread uniformly over the width ``w`` under the
+    cubic (Hermite) deflection of the shaft between the edges:
+    ``(k / w) int N^T N dz``. It resists a rigid translation with ``k`` and a
+    rigid tilt with ``k w^2 / 12``.
+    """
+    w = width
+    return np.array([[156.0, 22.0 * w, 54.0, -13.0 * w],
+                     [22.0 * w, 4.0 * w * w, 13.0 * w, -3.0 * w * w],
+                     [54.0, 13.0 * w, 156.0, -22.0 * w],
+                     [-13.0 * w, -3.0 * w * w, -22.0 * w, 4.0 * w * w]]) / 420.0
 
 
 def _speed_table(owner: str, speeds_rpm: Any) -> np.ndarray | None:
@@ -135,10 +222,24 @@ class Bearing(Component):
     inner_race_radius, outer_race_radius
         Race radii r and R, m, for the cage speed ``Omega r / (R + r)``; by
         default the shaft radius and that plus the ball diameter.
+    width
+        Width of the seat, m. Zero (the default): the bearing acts at one
+        station of the shaft. Positive: the inner ring is fitted on the
+        shaft over this width and the bearing acts on the whole seat -- its
+        radial stiffness and damping spread uniformly between the seat's
+        edges (:func:`seat_foundation`), which adds the tilt stiffness
+        ``k w^2 / 12`` of a supported seat to ``tilt_stiffness``; the
+        bearing then has the two shaft ports ``shaft_rear`` and
+        ``shaft_front``, ``width`` apart (see :meth:`seat_ports`). A wide
+        seat's housing side is ground.
+    ring
+        The rings as a solid annulus (:class:`RingGeometry`), for a solid
+        model that meshes them (:meth:`solid_ring` sets it).
 
     Ports
     -----
-    shaft : the rotating side, must be connected
+    shaft : the rotating side, must be connected (a bearing of zero ``width``)
+    shaft_rear, shaft_front : the edges of the seat, must be connected (a bearing with a ``width``)
     housing : the stationary side; ground when left unconnected
 
     Examples
@@ -181,6 +282,8 @@ class Bearing(Component):
         contact_stiffness: float | None = None,
         inner_race_radius: float | None = None,
         outer_race_radius: float | None = None,
+        width: float = 0.0,
+        ring: RingGeometry | None = None,
     ):
         super().__init__(name)
         o = self.owner
@@ -235,8 +338,102 @@ class Bearing(Component):
         if self.radial_clearance is not None and self.cross_coupled:
             raise ParameterError(f"{o}: a nonlinear (Hertzian) bearing has no cross-coupled coefficients; "
                                  "set 'radial_clearance' or kxy/kyx/cxy/cyx, not both")
-        self.shaft = self._port("shaft", required=True)
+        self.width = checks.nonnegative(o, "width", width)
+        if ring is not None and not isinstance(ring, RingGeometry):
+            raise ParameterTypeError(f"{o}: parameter 'ring' must be a RingGeometry, got {ring!r}")
+        self.ring = ring
+        if self.width > 0.0 and self.radial_clearance is not None:
+            raise ParameterError(f"{o}: a nonlinear (Hertzian) bearing acts at one station; give 'width' or "
+                                 "'radial_clearance', not both")
+        if self.width > 0.0:
+            self.shaft = None
+            self.shaft_rear = self._port("shaft_rear", -self.width / 2.0, required=True)
+            self.shaft_front = self._port("shaft_front", self.width / 2.0, required=True)
+        else:
+            self.shaft = self._port("shaft", required=True)
         self.housing = self._port("housing")
+
+    @property
+    def shaft_ports(self) -> tuple[Port, ...]:
+        """The shaft-side ports: ``(shaft,)``, or ``(shaft_rear, shaft_front)`` for a seat with a width."""
+        return (self.shaft,) if self.shaft is not None else (self.shaft_rear, self.shaft_front)
+
+    def seat_ports(self, segment: Component, centre: float) -> tuple[Port, ...]:
+        """The ports of a continuum that this bearing's shaft ports connect to, the seat centred at ``centre``.
+
+        ``centre`` is the distance (m) from the continuum's end ``a``; the
+        result matches :attr:`shaft_ports` (one station, or the two edges of
+        the seat), using the continuum's ends where the seat reaches them.
+
+        Examples
+        --------
+        >>> from spindlekit import Assembly
+        >>> from spindlekit.components import BeamSegment
+        >>> asm = Assembly("seat")
+        >>> shaft = asm.add(BeamSegment("shaft", 0.2, 0.03, elements=10))
+        >>> bearing = Bearing("b", 1e8, width=0.015)
+        >>> for own, station in zip(bearing.shaft_ports, bearing.seat_ports(shaft, 0.05)):
+        ...     _ = asm.connect(own, station)
+        >>> [round(asm.layout()[p] * 1e3, 1) for p in bearing.shaft_ports]
+        [42.5, 57.5]
+        """
+        body = segment.continuum()
+        if body is None:
+            raise ParameterError(f"{self.owner}: seat_ports() needs a continuum (a beam segment or shaft), "
+                                 f"got {segment.owner}")
+        half = self.width / 2.0
+        if centre - half < -1e-12 or centre + half > body.length + 1e-12:
+            raise ParameterError(f"{self.owner}: a seat of width {self.width:g} m centred {centre:g} m along "
+                                 f"{segment.owner} does not fit on its length {body.length:g} m")
+
+        def at(distance: float) -> Port:
+            if distance <= 1e-12:
+                return segment.ports["a"]
+            if distance >= body.length - 1e-12:
+                return segment.ports["b"]
+            return segment.station(distance)
+
+        return (at(centre),) if self.shaft is not None else (at(centre - half), at(centre + half))
+
+    @classmethod
+    def solid_ring(
+        cls,
+        name: str,
+        bore: float,
+        outer_diameter: float,
+        width: float,
+        material: Material = STEEL,
+        *,
+        damping: float = 0.0,
+        loss_factor: float = 0.0,
+    ) -> "Bearing":
+        """A bearing modelled as its rings bonded into one solid annulus, fitted over its width, outer surface held.
+
+        The boundary condition of a 3-D model that fixes the outer races and
+        ties the inner race to the shaft (the thesis's ANSYS models): the
+        seat is held by an elastic ring whose radial stiffness per unit
+        length is :func:`ring_radial_stiffness`, spread over the seat
+        (``width``), so that it also resists tilt, with ``k' w^3 / 12``. The
+        balls' own contact compliance is not in it (a bonded model has none).
+
+        Examples
+        --------
+        >>> b = Bearing.solid_ring("lower", 0.025, 0.052, 0.015)
+        >>> round(b.stiffness / 1e9, 2), b.width, sorted(b.ports)
+        (21.94, 0.015, ['housing', 'shaft_front', 'shaft_rear'])
+        """
+        owner = f"Bearing '{name}'"
+        width = checks.positive(owner, "width", width)
+        if not isinstance(material, Material):
+            raise ParameterTypeError(f"{owner}: parameter 'material' must be a Material, got {material!r}")
+        k = ring_radial_stiffness(bore, outer_diameter, material) * width
+        tilt = ring_shear_tilt_stiffness(bore, outer_diameter, width, material)
+        return cls(name, k, damping, loss_factor=loss_factor, width=width, tilt_stiffness=tilt,
+                   ring=RingGeometry(float(bore), float(outer_diameter), width, material))
+
+    def ring_geometry(self) -> RingGeometry | None:
+        """The rings as a solid annulus, for a solid model that meshes them (``None``: the bearing is springs only)."""
+        return self.ring
 
     @classmethod
     def from_geometry(
@@ -281,6 +478,8 @@ class Bearing(Component):
             "contact_stiffness": self.contact_stiffness,
             "inner_race_radius": self.inner_race_radius,
             "outer_race_radius": self.outer_race_radius,
+            "width": self.width,
+            "ring": self.ring,
         }
 
     def replace(self, **changes: Any) -> "Bearing":
@@ -360,7 +559,7 @@ class Bearing(Component):
         return self.housing not in connected
 
     def reduction_masters(self) -> list[tuple[Port, str]]:
-        return [(self.shaft, "x"), (self.shaft, "y")]
+        return [(port, d) for port in self.shaft_ports for d in ("x", "y")]
 
     def nonlinear_forces(self, layout, speed_rpm: float = 0.0) -> list:
         if self.radial_clearance is None:
@@ -373,6 +572,9 @@ class Bearing(Component):
 
     def stamp(self, builder) -> None:
         k, c = self.coefficients(builder.speed_rpm)
+        if self.shaft is None:
+            self._stamp_seat(builder, k, c)
+            return
         builder.coupling(self.shaft, self.housing, ["x", "y"], k, c, self.loss_factor * k)
         directions, kd, cd = [], [], []
         if self.tilt_stiffness > 0.0:
@@ -387,6 +589,43 @@ class Bearing(Component):
             kd = np.array(kd)
             builder.spring(self.shaft, self.housing, directions, stiffness=kd, damping=np.array(cd),
                            loss=self.loss_factor * kd)
+
+
+    def _stamp_seat(self, builder, k: np.ndarray, c: np.ndarray) -> None:
+        """The bearing spread over its seat: a uniform radial foundation between the seat's edges."""
+        if builder.dofs(self.housing, ["x"]) is not None:
+            raise UnsupportedError(f"{self.owner}: a seat with a width acts against ground; leave its housing "
+                                   "unconnected (or give width=0 to connect a flexible housing)")
+        rear, front = self.shaft_rear, self.shaft_front
+        # plane x: (x, ry) with ry = +dux/dz; plane y: (y, rx) with rx = -duy/dz
+        planes = (("x", "ry", 1.0), ("y", "rx", -1.0))
+        dofs = np.concatenate([
+            np.array([builder.dofs(rear, [u])[0], builder.dofs(rear, [t])[0],
+                      builder.dofs(front, [u])[0], builder.dofs(front, [t])[0]]) for u, t, _ in planes
+        ])
+        shape = seat_foundation(self.width)
+        signs = [np.diag([1.0, s, 1.0, s]) for _, _, s in planes]
+        for which, matrix in (("K", k), ("C", c), ("D", self.loss_factor * k)):
+            if not np.any(matrix):
+                continue
+            block = np.zeros((8, 8))
+            for a in range(2):
+                for b in range(2):
+                    block[4 * a:4 * a + 4, 4 * b:4 * b + 4] = matrix[a, b] * signs[a] @ shape @ signs[b]
+            builder.add(which, dofs, block)
+        directions, kd, cd = [], [], []
+        if self.tilt_stiffness > 0.0:
+            directions += ["rx", "ry"]
+            kd += [self.tilt_stiffness / 2.0] * 2
+            cd += [0.0, 0.0]
+        if builder.axial and self.axial_stiffness is not None:
+            directions.append("z")
+            kd.append(self.axial_stiffness / 2.0)
+            cd.append(self.axial_damping / 2.0)
+        if directions:
+            kd = np.array(kd)
+            for port in (rear, front):
+                builder.spring(port, None, directions, stiffness=kd, damping=np.array(cd), loss=self.loss_factor * kd)
 
 
 def _radius(diameter: float | None) -> float | None:

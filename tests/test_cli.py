@@ -3,8 +3,9 @@
 import re
 
 import numpy as np
+import pytest
 
-from spindlekit.assemblies import maxmill
+from spindlekit.assemblies import CATALOGUE, maxmill
 from spindlekit.cli.main import main
 
 
@@ -33,11 +34,28 @@ def test_frf_command_writes_the_receptance(tmp_path, capsys):
 
 def test_modes_command_lists_whirl(capsys):
     assert main(["modes", "maxmill", "--speed", "20000", "-n", "4"]) == 0
-    lines = capsys.readouterr().out.strip().splitlines()[1:]
+    lines = capsys.readouterr().out.strip().splitlines()[1:5]
     frequencies = [float(line.split()[1]) for line in lines]
     asm = maxmill()
     assert np.allclose(frequencies, asm.fe(speed_rpm=20000).natural_frequencies(4), atol=0.01)
-    assert {line.split()[-1] for line in lines} == {"forward", "backward"}
+    assert {line.split()[5] for line in lines} == {"forward", "backward"}
+
+
+def test_modes_command_names_the_lowest_and_the_dominant_tool_tip_mode(capsys):
+    # the thesis drill spindle's lowest mode is its splined top, which the tool tip barely feels
+    assert main(["modes", "drill_spindle_thesis", "-n", "6"]) == 0
+    out = capsys.readouterr().out
+    rows = out.strip().splitlines()[1:7]
+    asm = CATALOGUE["drill_spindle_thesis"]()
+    h = asm.fe().frf(asm.tool_tip, freqs=np.linspace(100.0, 3000.0, 5801))
+    dominant = [row for row in rows if "dominant at the tool tip" in row]
+    lowest = [row for row in rows if "<- lowest" in row]
+    assert len(dominant) == 2 and len(lowest) == 2
+    # the dominant tool-tip mode is the peak of the tool-tip receptance; the lowest mode is far below it
+    assert float(dominant[0].split()[1]) == pytest.approx(h.dominant_peak().frequency, rel=2e-3)
+    assert float(lowest[0].split()[1]) < 0.3 * float(dominant[0].split()[1])
+    assert float(lowest[0].split()[3]) < 1.0  # per cent of the dominant mode's peak
+    assert "lowest mode" in out and "dominant tool-tip mode" in out
 
 
 def test_bad_input_gives_a_message_not_a_traceback(capsys):

@@ -65,6 +65,9 @@ def structure_section(ctx: DemoContext) -> None:
     s.append("  natural frequencies at rest (Hz), x and y listed:")
     for f, z in zip(modes.natural_frequencies, modes.damping_ratios):
         s.append(f"    {f:9.1f}   damping ratio {z:.4f}")
+    from spindlekit.results import ToolTipModes
+
+    s.append("  " + ToolTipModes.from_fe(fe, asm.tool_tip).summary())
     s.append(f"  tool-tip FRF h_xx: dominant peak {peak.frequency:.1f} Hz, |H| = {peak.magnitude:.3e} m/N")
     others = [p for p in h.peaks(min_prominence=1e-3) if p.index != peak.index]
     for p in others:
@@ -311,11 +314,20 @@ def design_section(ctx: DemoContext) -> None:
     designs = {"original": drill_spindle(), "modified": drill_spindle(modified=True)}
     values = {k: drill.evaluate(a) for k, a in designs.items()}
     o, m = values["original"], values["modified"]
+    from spindlekit.results import ToolTipModes
+
+    tip = {k: ToolTipModes.from_fe(a.fe(), a.tool_tip) for k, a in designs.items()}
     s.append("  drill spindle (12 mm end mill, slot, 300-1750 rpm): one bearing -> a second bearing 90 mm above it:")
-    s.append(f"    fundamental {o['fundamental_frequency']:.1f} -> {m['fundamental_frequency']:.1f} Hz "
-             "(thesis: 301 -> 444 Hz by beam FE, 289 -> 464 Hz by 3-D FE, with other dimensions); minimum stable "
+    s.append(f"    lowest mode {tip['original'].lowest:.1f} -> {tip['modified'].lowest:.1f} Hz, dominant tool-tip mode "
+             f"{tip['original'].dominant:.1f} -> {tip['modified'].dominant:.1f} Hz; minimum stable "
              f"depth {o['minimum_stable_depth'] * 1e3:.4f} -> {m['minimum_stable_depth'] * 1e3:.4f} mm, average "
              f"{o['average_stable_depth'] * 1e3:.4f} -> {m['average_stable_depth'] * 1e3:.4f} mm")
+    thesis = {k: ToolTipModes.from_fe(drill_spindle(k == "modified", variant="thesis").fe())
+              for k in ("original", "modified")}
+    s.append(f"    the thesis's case (bearing rings bonded and held as in its 3-D model): lowest mode "
+             f"{thesis['original'].lowest:.1f} -> {thesis['modified'].lowest:.1f} Hz (thesis: 301 -> 444 Hz by beam "
+             f"FE, 289 -> 464 Hz by 3-D FE), the splined top, which the tool tip barely feels; dominant tool-tip "
+             f"mode {thesis['original'].dominant:.1f} -> {thesis['modified'].dominant:.1f} Hz (see docs/validation.rst)")
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for (label, a), color in zip(designs.items(), ("k", "tab:blue")):
         drill.lobes(a).plot(ax=ax, label=label, color=color)

@@ -74,11 +74,29 @@ def cmd_frf(args: argparse.Namespace) -> int:
 
 
 def cmd_modes(args: argparse.Namespace) -> int:
+    from spindlekit.results import ToolTipModes
+
     asm = _assembly(args.assembly)
-    modes = asm.fe(speed_rpm=args.speed).modes(args.n)
-    print(f"{'mode':>4} {'frequency Hz':>13} {'damping ratio':>14}  whirl")
+    fe = asm.fe(speed_rpm=args.speed)
+    modes = fe.modes(args.n)
+    # each mode's share of the tool-tip receptance, from the real modes at rest of its plane
+    tip = {d: ToolTipModes.from_fe(asm.fe(), asm.tool_tip, d, n_modes=args.n + 4) for d in ("x", "y")}
+
+    def share(f: float, whirl: str) -> float:
+        planes = [whirl] if whirl in tip else list(tip)
+        return max(float(tip[d].share[np.argmin(np.abs(tip[d].frequencies - f))]) for d in planes)
+
+    lowest, dominant = tip["x"].lowest, tip["x"].dominant
+    print(f"{'mode':>4} {'frequency Hz':>13} {'damping ratio':>14}  {'tool-tip share':>14}  whirl")
     for k, (f, z, w) in enumerate(zip(modes.natural_frequencies, modes.damping_ratios, modes.whirl), 1):
-        print(f"{k:4d} {f:13.2f} {z:14.5f}  {w}")
+        mark = ""
+        if abs(f - dominant) <= 0.01 * dominant:
+            mark = "  <- dominant at the tool tip"
+        elif abs(f - lowest) <= 0.01 * lowest:
+            mark = "  <- lowest"
+        print(f"{k:4d} {f:13.2f} {z:14.5f}  {100.0 * share(f, w):12.3g} %  {w}{mark}")
+    print("tool-tip share: the mode's peak receptance at the tool tip over the dominant mode's (modes at rest)")
+    print(f"{asm.name}: {tip['x'].summary()}")
     return 0
 
 
@@ -149,6 +167,7 @@ def build_parser() -> argparse.ArgumentParser:
     from spindlekit.cli.measured import add_parsers as add_measured_parsers
     from spindlekit.cli.simulate import add_parser as add_simulate_parser
     from spindlekit.cli.lobes import add_parser as add_lobes_parser
+    from spindlekit.cli.solid import add_parser as add_solid_parser
     from spindlekit.cli.symbolic import add_parser as add_symbolic_parser
 
     add_measured_parsers(sub)
@@ -156,6 +175,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_simulate_parser(sub)
     add_fmu_parser(sub)
     add_design_parser(sub)
+    add_solid_parser(sub)
     add_symbolic_parser(sub)
     return parser
 

@@ -2,5 +2,6 @@
 
 from spindlekit.results.frf import FRF, Peak, receptance_units
 from spindlekit.results.modal import ModalModel
+from spindlekit.results.tool_tip import ToolTipModes
 
-__all__ = ["FRF", "ModalModel", "Peak", "receptance_units"]
+__all__ = ["FRF", "ModalModel", "Peak", "ToolTipModes", "receptance_units"]
