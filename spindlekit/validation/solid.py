@@ -112,7 +112,7 @@ class SolidModel:
         if rings not in ("springs", "solid"):
             raise ParameterError(f"{owner}: parameter 'rings' must be 'springs' or 'solid', got {rings!r}")
         self.assembly = assembly
-        assembly.validate()
+        assembly.validate(require_support=False)
         for c in assembly.connections:
             if c.joint is not None:
                 raise UnsupportedError(
@@ -134,13 +134,17 @@ class SolidModel:
         self._lumped = lumped
         beam_mesh = discretise(assembly)
         self._beam_mesh = beam_mesh
-        stations = [float(z) for z in beam_mesh.node_z]
-        stations += [z for hold in self._ring_holds for z in hold[:2]]
-        self.mesh: ProfileMesh = mesh_profile(self._regions, stations, self.size, self.radial_elements)
         builder = MatrixBuilder(beam_mesh)
         for component in lumped:
             component.stamp(builder)
         self._planes = {name: self._plane(builder, name) for name in _PLANES}
+        # node rows where the lumped parts act and the clamps hold
+        nodes = {node for plane in self._planes.values()
+                 for _, node in plane.translation + plane.rotation} | {
+            node for plane in self._planes.values() for node in plane.clamped}
+        stations = [float(beam_mesh.node_z[node]) for node in nodes]
+        stations += [z for hold in self._ring_holds for z in hold[:2]]
+        self.mesh: ProfileMesh = mesh_profile(self._regions, stations, self.size, self.radial_elements)
 
     # building -------------------------------------------------------------------
     def _add_ring(self, component, ring, layout) -> None:
@@ -173,6 +177,8 @@ class SolidModel:
                 "solid model: a component couples the two bending planes (a cross-coupled bearing or a "
                 "gyroscopic part); the solid model computes the modes of each plane at rest"
             )
+        touched = np.any(k[np.ix_(rows, rows)] != 0.0, axis=1) | np.any(m[np.ix_(rows, rows)] != 0.0, axis=1)
+        rows = [i for i, t in zip(rows, touched) if t or mesh.dofs[i].node is None]
         scale = np.ones(len(rows))
         translation, rotations, internal = [], [], []
         for local, i in enumerate(rows):
@@ -208,7 +214,7 @@ class SolidModel:
             r = w.x[0]
 
             def strains(f):
-                (U, V, W), (dU, dV, dW) = f.value, f.grad
+                (U, V, W), (dU, dV, dW) = (f[0], f[1], f[2]), f.grad
                 return (dU[0], (U + V) / r, dW[1], dU[1] + dW[0], (-U - V) / r + dV[0], dV[1] - W / r)
 
             eu, ev = strains(u), strains(v)
@@ -219,8 +225,7 @@ class SolidModel:
 
         @BilinearForm
         def mass(u, v, w):
-            return math.pi * w.rho * (u.value[0] * v.value[0] + u.value[1] * v.value[1]
-                                      + u.value[2] * v.value[2]) * w.x[0]
+            return math.pi * w.rho * (u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) * w.x[0]
 
         k = sp.csr_matrix((basis.N, basis.N))
         m = sp.csr_matrix((basis.N, basis.N))
