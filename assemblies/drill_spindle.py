@@ -65,9 +65,11 @@ outer surface (:meth:`Bearing.solid_ring`; a 62/28 deep-groove bearing's
 rings, 28/58 mm, 16 mm wide, on the 28 mm shaft), so that the seat resists
 tilt as a clamped ring does. The figure with the spindle's dimensions was
 lost in the text extraction (l. 4736-4748); the variant keeps the library's
-dimensions except one: the splined top is 180 mm long (140 mm in the
-library), the length that puts the original spindle's lowest mode at the
-3-D model's 289 Hz (Table 3.11). Everything else follows from it -- the
+dimensions except one: the splined top is 174 mm long (140 mm in the
+library), the length that puts the original spindle's lowest mode, computed
+on the solid of revolution with the rings meshed
+(:func:`spindlekit.validation.solid_modes`), at the 3-D model's 289 Hz
+(Table 3.11). Everything else follows from it -- the
 modified spindle's lowest mode, the tool-side modes, the lobes -- and is
 compared with the thesis on the validation page. No bearing damping (the
 thesis neglects it); the parts' loss factor is 0.04, a damping ratio of
@@ -126,8 +128,8 @@ LOWER_BEARING_HEIGHT = 0.012
 BEARING_SPACING = 0.090
 #: The thesis variant's seats: a 62/28 bearing's rings (bore, outside diameter, width), m.
 THESIS_RING = (0.028, 0.058, 0.016)
-#: The thesis variant's splined top, m: set from the 3-D model's lowest mode (Table 3.11, 289 Hz).
-THESIS_SPLINE_LENGTH = 0.180
+#: The thesis variant's splined top, m: the solid model's lowest mode is then the 3-D model's 289 Hz (Table 3.11).
+THESIS_SPLINE_LENGTH = 0.174
 #: The thesis variant's structural loss factor: damping ratio 0.02 (sec. 4.5.2).
 THESIS_LOSS_FACTOR = 0.04
 VARIANTS = ("library", "thesis")
@@ -194,7 +196,7 @@ def drill_spindle(
     loss_factor
         Structural loss factor of the shaft, chuck and tool (library 0.01, thesis 0.04).
     spline_length
-        Length of the splined top, m (library 140 mm, thesis 180 mm).
+        Length of the splined top, m (library 140 mm, thesis 174 mm).
     element_length
         Largest FE element, m.
 

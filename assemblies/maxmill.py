@@ -12,7 +12,7 @@ tool density                14 500 kg/m^3 (carbide)         8 100 kg/m^3: the te
                                                             the table gives only E
 holder                      80 mm, 40/12 mm, E 2.1e11 Pa, 30 mm inside the spindle nose (Table 3.3)
 spindle shaft               248 mm, 75/40 mm, E 2.1e11 Pa (Table 3.3)
-bearing data                Nb = 20, Db = 9 mm, 25 deg, Fa = 1500 N, stiffness by eq. 3.15 (l. 2837)
+bearing data                Nb = 20, Db = 9 mm, 25 deg, Fa = 1500 N, stiffness by eq. 3.15 (l. 2839)
 bearing positions           rear at the shaft's rear end,   90 mm span (chapter 4's initial set, l. 6923,
                             front 186 mm ahead              "as considered in chapter 3"); front seat flush
                                                             with the nose (assumed: chapter 3 gives none)
@@ -21,7 +21,7 @@ bearings as                 springs at one station each     ``bearings="springs"
                                                             ``bearings="rings"``: the races bonded to the
                                                             shaft over a 20 mm seat (a 7015 bearing,
                                                             75/115 mm, assumed) and held outside, as the
-                                                            3-D model arrests the outer races (l. 3082)
+                                                            3-D model arrests the outer races (l. 3080)
 bearing damping             2000 N s/m                      none (the thesis neglects it)
 structural loss factor      0.01                            0.02: the damping ratio 0.01 of Table 4.1
 fits                        rigid (joints optional)         rigid: "the tool is rigidly connected" (l. 2835);
@@ -56,7 +56,7 @@ HOLDER_LENGTH = 0.080
 HOLDER_DIAMETERS = (0.040, 0.012)
 HOLDER_INSERTION = 0.030
 TOOL_INSERTION = 0.020
-#: Rolling bearing data of thesis l. 2837: balls, ball diameter (m), contact angle (deg), axial preload (N).
+#: Rolling bearing data of thesis l. 2839: balls, ball diameter (m), contact angle (deg), axial preload (N).
 BEARING_DATA = (20, 0.009, 25.0, 1500.0)
 #: The thesis variant's seat: a 7015 angular-contact bearing's rings (bore, outside, width; m), assumed.
 THESIS_RING = (0.075, 0.115, 0.020)

@@ -54,6 +54,10 @@ class ToolTipModes:
     >>> modes = ToolTipModes.from_modal(modal)
     >>> float(modes.lowest), float(modes.dominant), float(modes.first_tool_tip_mode())
     (300.0, 1400.0, 1400.0)
+
+    The dominant mode is the one whose peak is highest, so it depends on
+    damping; :attr:`most_compliant` is the one with the largest modal
+    flexibility whatever the damping.
     """
 
     frequencies: np.ndarray
@@ -102,6 +106,16 @@ class ToolTipModes:
     def dominant(self) -> float:
         """Natural frequency of the dominant tool-tip mode, Hz."""
         return float(self.frequencies[self.dominant_index])
+
+    @property
+    def most_compliant_index(self) -> int:
+        """Index of the mode with the largest static modal compliance at the tool tip (damping aside)."""
+        return int(np.argmax(self.compliance))
+
+    @property
+    def most_compliant(self) -> float:
+        """Natural frequency of the mode most compliant at the tool tip, Hz: the dominant one at equal damping."""
+        return float(self.frequencies[self.most_compliant_index])
 
     def first_tool_tip_mode(self, share: float = TOOL_TIP_SHARE) -> float:
         """The lowest natural frequency whose tool-tip peak is at least ``share`` of the dominant one's, Hz."""

@@ -315,7 +315,8 @@ class SolidModel:
         for u, v in zip(u_axis, v_axis):
             tie[int(v)] = int(u)
         for z0, z1, r_out in self._ring_holds:
-            held = basis.get_dofs(lambda x: (np.abs(x[0] - r_out) < 1e-9) & (x[1] > z0 - 1e-12) & (x[1] < z1 + 1e-12))
+            held = basis.get_dofs(lambda x, r_out=r_out, z0=z0, z1=z1: (np.abs(x[0] - r_out) < 1e-9)
+                                  & (x[1] > z0 - 1e-12) & (x[1] < z1 + 1e-12))
             fixed.update(int(i) for i in held.flatten())
         result = []
         done: dict[tuple, np.ndarray] = {}
@@ -424,7 +425,7 @@ def solid_modes(assembly: "Assembly", n_modes: int, *, size: float = DEFAULT_SIZ
     Examples
     --------
     A steel cantilever 200 mm long and 20 mm thick, against Euler-Bernoulli's
-    3.516 sqrt(EI / (rho A L^4)) / (2 pi):
+    3.516 sqrt(EI / (rho A L^4)) / (2 pi) = 361.8 Hz:
 
     >>> from spindlekit import Assembly
     >>> from spindlekit.components import BeamSegment, Clamp
@@ -432,7 +433,7 @@ def solid_modes(assembly: "Assembly", n_modes: int, *, size: float = DEFAULT_SIZ
     >>> bar = asm.add(BeamSegment("bar", 0.2, 0.02, elements=20))
     >>> _ = asm.connect(asm.add(Clamp("root")).a, bar.a)
     >>> f = solid_modes(asm, 2, size=0.005)
-    >>> bool(abs(f[0] / 410.8 - 1.0) < 0.01), bool(f[0] == f[1])
+    >>> bool(abs(f[0] / 361.8 - 1.0) < 0.005), bool(f[0] == f[1])
     (True, True)
     """
     return SolidModel(assembly, size, radial_elements=radial_elements, rings=rings).frequencies(n_modes)

@@ -1,0 +1,251 @@
+"""The validation page of the documentation (``docs/validation.rst``), written from the models themselves.
+
+``python -m spindlekit.validation.report`` rewrites the page; a test checks
+that the committed page is what the code computes now, so that its numbers
+cannot go stale. The page has three parts: closed forms (the beam and solid
+models against exact solutions), the thesis's cases (:mod:`spindlekit.validation.cases`)
+and external references (ROSS on the same rotor, the semi-discretization
+benchmark of the stability literature).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from spindlekit import Assembly
+from spindlekit.components import STEEL, BeamSegment, Bearing, Clamp, CuttingProcess, EndMill, cowper_shear_coefficient
+from spindlekit.results import ModalModel
+from spindlekit.stability import lobes
+from spindlekit.validation import cases as thesis_cases
+from spindlekit.validation import ross_reference, ross_values
+from spindlekit.validation.closed_forms import euler_bernoulli_frequencies, timoshenko_frequencies
+from spindlekit.validation.solid import DEFAULT_SIZE, beam_modes, solid_modes
+
+#: Where the page lives, relative to the root of a source checkout.
+PAGE = Path("docs") / "validation.rst"
+
+_HEADER = """\
+:orphan:
+
+.. This page is written by ``python -m spindlekit.validation.report``; do not edit it by hand.
+   tests/test_validation_report.py fails when it differs from what the code computes.
+
+.. _validation:
+
+Validation
+==========
+
+Every number on this page is computed by spindlekit when the page is written, and a test recomputes it: the
+page cannot drift from the code. Three kinds of reference:
+
+* **closed forms** -- exact solutions of beam theory and elasticity, against the beam model and the
+  solid-of-revolution model (:func:`spindlekit.validation.solid_modes`);
+* **the thesis** (``seed/thesis.txt``, cited by line) -- its cases rebuilt from its own inputs
+  (``maxmill(variant="thesis")``, ``drill_spindle(variant="thesis")``), each value beside spindlekit's, the
+  difference ``spindlekit / thesis - 1`` and the reason where they differ; an inconsistency of the thesis is
+  stated as a finding;
+* **external codes and benchmarks** -- ROSS 2.3 on the same rotor, the semi-discretization benchmark of the
+  stability literature.
+
+The thesis's own spread is the yardstick: its methods disagree with each other by 1.4-2.9 % on the reference
+spindle (FE 2056, RCSA 2028, 3-D FE 2047, test 1998 Hz) and by 4-4.3 % on the drill spindle (beam FE 301 and
+444 Hz, 3-D FE 289 and 464 Hz). A value within that spread reproduces the thesis; a larger difference needs a
+reason, given in the table.
+"""
+
+
+def _fmt(value: float | None, unit: str) -> str:
+    if value is None:
+        return "--"
+    if unit == "Hz":
+        return f"{value:.1f}" if abs(value) >= 100 else f"{value:.2f}"
+    if unit == "%":
+        return f"{value:+.1f} %"
+    if unit == "":
+        return f"{value:.3f}"
+    return f"{value:.3g}"
+
+
+def _unit(unit: str) -> str:
+    return {"": "", "%": ""}.get(unit, f" {unit}")
+
+
+def _table(header: list[str], rows: list[list[str]], widths: list[int]) -> list[str]:
+    lines = [".. list-table::", "   :header-rows: 1", f"   :widths: {' '.join(str(w) for w in widths)}", ""]
+    for row in [header] + rows:
+        lines.append(f"   * - {row[0]}")
+        lines.extend(f"     - {cell}" for cell in row[1:])
+    return lines + [""]
+
+
+def _section(title: str, level: str = "-") -> list[str]:
+    return [title, level * len(title), ""]
+
+
+def _case(case: thesis_cases.Case) -> list[str]:
+    lines = _section(case.title)
+    lines += [f"*Thesis:* {case.where}. *Model:* ``{case.model}``." if "(" not in case.model[:6] else
+              f"*Thesis:* {case.where}. *Model:* {case.model}.", ""]
+    rows = []
+    for r in case.rows:
+        difference = "--" if r.difference is None else f"{100 * r.difference:+.1f} %"
+        rows.append([r.quantity, r.source or "--", _fmt(r.thesis, r.unit) + (_unit(r.unit) if r.thesis is not None else ""),
+                     _fmt(r.value, r.unit) + _unit(r.unit), difference, r.reason or ""])
+    lines += _table(["quantity", "thesis source", "thesis", "spindlekit", "difference", "reason"], rows,
+                    [26, 12, 10, 10, 8, 34])
+    for note in case.notes:
+        lines += [note, ""]
+    return lines
+
+
+def _bar(length: float, d: float, clamped: bool) -> Assembly:
+    asm = Assembly("bar")
+    segment = asm.add(BeamSegment("bar", length, d, 0.0, STEEL, elements=40))
+    if clamped:
+        asm.connect(asm.add(Clamp("root")).a, segment.a)
+    return asm
+
+
+def closed_forms() -> list[list[str]]:
+    """Rows ``[case, reference, value, difference]`` of the closed-form checks."""
+    rows = []
+    e, g, rho = STEEL.youngs_modulus, STEEL.shear_modulus, STEEL.density
+
+    def props(d):
+        return math.pi * d**2 / 4, math.pi * d**4 / 64, cowper_shear_coefficient(d, 0.0, STEEL.poisson_ratio)
+
+    def add(label, reference_label, reference, value):
+        rows.append([label, f"{reference_label}: {reference:.1f} Hz", f"{value:.1f} Hz", f"{100 * (value / reference - 1):+.3f} %"])
+
+    # the beam model against Timoshenko's exact solution (20 elements)
+    for kind, clamped, (length, d) in (("cantilever", True, (0.2, 0.02)), ("free-free", False, (0.1, 0.02))):
+        a, i, kappa = props(d)
+        exact = timoshenko_frequencies(kind, length, e, g, rho, a, i, kappa, 1)[0]
+        asm = Assembly("bar")
+        segment = asm.add(BeamSegment("bar", length, d, 0.0, STEEL, elements=20))
+        if clamped:
+            asm.connect(asm.add(Clamp("root")).a, segment.a)
+        beam = asm.fe(require_support=clamped).natural_frequencies(6)
+        beam = beam[beam > 1.0][0]
+        add(f"beam model, {kind}, L/d = {length / d:g}, 20 elements", "Timoshenko", exact, beam)
+    # the solid against the beam theories
+    length, d = 0.2, 0.01
+    a, i, kappa = props(d)
+    add("solid, slender cantilever, L/d = 20", "Euler-Bernoulli",
+        euler_bernoulli_frequencies("cantilever", length, e, rho, a, i, 1)[0], solid_modes(_bar(length, d, True), 2,
+                                                                                          size=d / 4)[0])
+    length, d = 0.04, 0.02
+    a, i, kappa = props(d)
+    stubby = solid_modes(_bar(length, d, True), 2, size=d / 8)[0]
+    add("solid, stubby cantilever, L/d = 2", "Timoshenko",
+        timoshenko_frequencies("cantilever", length, e, g, rho, a, i, kappa, 1)[0], stubby)
+    add("solid, stubby cantilever, L/d = 2", "Euler-Bernoulli",
+        euler_bernoulli_frequencies("cantilever", length, e, rho, a, i, 1)[0], stubby)
+    length, d = 0.1, 0.02
+    a, i, kappa = props(d)
+    add("solid, free-free cylinder, L/d = 5, first flexible mode", "Timoshenko",
+        timoshenko_frequencies("free-free", length, e, g, rho, a, i, kappa, 1)[0],
+        solid_modes(_bar(length, d, False), 6, size=d / 8)[4])
+    # the seat of a bonded ring against the ring meshed in the solid
+    asm = Assembly("seat")
+    shaft = asm.add(BeamSegment("shaft", 0.2, 0.025, 0.0, STEEL, elements=40))
+    ring = Bearing.solid_ring("ring", 0.025, 0.052, 0.015)
+    for own, station in zip(ring.shaft_ports, ring.seat_ports(shaft, 0.03)):
+        asm.connect(own, station)
+    add("beam on a bonded ring's seat (25/52 mm, 15 mm wide)", "solid with the ring meshed",
+        solid_modes(asm, 2, size=0.002, rings="solid")[0], beam_modes(asm, 2)[0])
+    return rows
+
+
+def ross_rows() -> list[list[str]]:
+    """Rows ``[rotor, speed, mode, ROSS, spindlekit, difference]``."""
+    rows = []
+    for name, asm in ross_reference._rotors().items():
+        ours = ross_reference.spindlekit_frequencies(asm)
+        for speed, theirs in ross_values.VALUES[name]["frequencies"].items():
+            for k, (f_ross, f_ours) in enumerate(zip(theirs, ours[speed]), 1):
+                rows.append([name, f"{speed:.0f}", str(k), f"{f_ross:.2f} Hz", f"{f_ours:.2f} Hz",
+                             f"{100 * (f_ours / f_ross - 1):+.3f} %"])
+    return rows
+
+
+def benchmark_rows() -> list[list[str]]:
+    """Rows ``[case, zoa, sd, fdm]`` of the 1-DOF semi-discretization benchmark."""
+    modal = ModalModel.from_modes(x=[(921.99, 0.011, 1.3401e6)])
+
+    def process(immersion: float) -> CuttingProcess:
+        return CuttingProcess(EndMill(0.020, 2), 6e8, 2e8, radial_immersion=immersion, milling="down")
+
+    rows = []
+    speeds = np.linspace(15300.0, 16500.0, 13)
+    slot = {m: lobes(modal, process(1.0), speeds, method=m, **({} if m == "zoa" else {"steps": 80, "depth_max": 1e-3}))
+            for m in ("zoa", "sd", "fdm")}
+    rows.append(["a/D = 1, minimum of the first lobe (mm)"]
+                + [f"{slot[m].minimum_depth * 1e3:.4f}" for m in ("zoa", "sd", "fdm")])
+    rows.append(["a/D = 1, its speed (rpm)"] + [f"{slot[m].critical_speed:.0f}" for m in ("zoa", "sd", "fdm")])
+    low = np.array([10000.0])
+    flip = {m: lobes(modal, process(0.05), low, method=m, **({} if m == "zoa" else {"steps": 100, "depth_max": 10e-3}))
+            for m in ("zoa", "sd", "fdm")}
+    rows.append(["a/D = 0.05, limit at 10 000 rpm (mm)"]
+                + [f"{flip[m].depth_limit[0] * 1e3:.4f}" for m in ("zoa", "sd", "fdm")])
+    rows.append(["a/D = 0.05, kind of boundary"] + [str(flip[m].boundary[0]) if flip[m].boundary is not None else "--"
+                                                     for m in ("zoa", "sd", "fdm")])
+    return rows
+
+
+def render() -> str:
+    """The whole page."""
+    lines = _HEADER.splitlines() + [""]
+    lines += _section("Closed forms")
+    lines += ["The beam model converges to Timoshenko's exact solution; the solid of revolution (3-D elasticity, "
+              f"quadratic triangles, {DEFAULT_SIZE * 1e3:g} mm by default) reaches Euler-Bernoulli for a slender "
+              "bar, Timoshenko's shear correction for a stubby one (to the stiffening of a root face held in all "
+              "directions) and Timoshenko's free-free cylinder. The bearing seat of a bonded ring "
+              "(:meth:`Bearing.solid_ring <spindlekit.components.Bearing.solid_ring>`: the plane-strain annulus "
+              "and its antiplane shear, both checked against plane FE in the tests) matches the ring meshed as a "
+              "solid.", ""]
+    lines += _table(["case", "reference", "spindlekit", "difference"], closed_forms(), [40, 25, 15, 12])
+    lines += _section("The thesis's cases", "-")
+    lines += ["Each table compares the thesis's value (with its line in ``seed/thesis.txt``) with spindlekit's "
+              "for the same case. The models and every input's source are in the docstrings of "
+              ":func:`spindlekit.assemblies.maxmill` and :func:`spindlekit.assemblies.drill_spindle`.", ""]
+    body = []
+    for case in thesis_cases.ALL_CASES:
+        body += _case(case())
+    # the cases are subsections of "The thesis's cases"
+    lines += [line.replace("-" * len(line), "~" * len(line)) if set(line) == {"-"} else line for line in body]
+    lines += _section("External references")
+    lines += _section("ROSS 2.3 on the same rotor", "~")
+    lines += ["The reference spindle's beam model written as a ROSS rotor (one ROSS Timoshenko element per "
+              "spindlekit element, the same bearings; composite sections where parts overlap, "
+              ":mod:`spindlekit.validation.ross_reference`), natural frequencies ``|lambda| / 2 pi`` at rest and "
+              f"at 20 000 rpm (forward and backward whirl). ROSS {ross_values.ROSS_VERSION} results are stored in "
+              ":mod:`spindlekit.validation.ross_values`; a test checks that their rotor definitions are still "
+              "those of the assemblies.", ""]
+    lines += _table(["rotor", "speed rpm", "mode", "ROSS", "spindlekit", "difference"], ross_rows(),
+                    [20, 10, 6, 14, 14, 12])
+    lines += _section("Semi-discretization benchmark", "~")
+    lines += ["The 1-DOF milling benchmark of Insperger & Stepan (2004) and Ding et al. (2010): two teeth, "
+              "Kt = 6e8 and Kn = 2e8 N/m^2, 921.99 Hz, damping ratio 0.011, modal stiffness 1.3401e6 N/m, down "
+              "milling. The time-periodic methods (semi- and full discretization, 80-100 steps per tooth period) "
+              "agree with each other; the zero-order solution is within a few per cent of them in the slot "
+              "(a/D = 1) and misses the period-doubling (flip) lobe at a/D = 0.05, as the literature reports.", ""]
+    lines += _table(["case", "zoa", "sd", "fdm"], benchmark_rows(), [40, 15, 15, 15])
+    return "\n".join(lines).rstrip() + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Write the page (to ``argv[0]`` if given, else ``docs/validation.rst`` under the current directory)."""
+    argv = sys.argv[1:] if argv is None else argv
+    target = Path(argv[0]) if argv else PAGE
+    target.parent.mkdir(parents=True, exist_ok=True)
+    target.write_text(render())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
