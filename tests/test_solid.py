@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -18,6 +19,8 @@ from spindlekit.validation.closed_forms import euler_bernoulli_frequencies, timo
 from analytical import UniformBeam
 
 STEEL = Material("steel", 2.1e11, 7850.0, 0.3)
+#: Element size of the spindle cross-checks: a small mesh in CI; SPINDLEKIT_SOLID_SIZE=0.001 for the long run.
+SPINDLE_SIZE = float(os.environ.get("SPINDLEKIT_SOLID_SIZE", "0.004"))
 
 
 def bar(length: float, diameter: float, clamped: bool = True) -> Assembly:
@@ -92,11 +95,24 @@ def test_refining_the_mesh_converges_at_the_order_of_quadratic_elements():
 def test_reference_spindle_solid_against_beam_and_the_bearing_springs_shared():
     asm = maxmill()
     beam = beam_modes(asm, 6)
-    solid = solid_modes(asm, 6)
+    solid = solid_modes(asm, 6, size=SPINDLE_SIZE)
     # the bearings act on both models alike: the two spindle-on-bearing modes agree closely, the tool/holder
     # mode within the 3-D flexibility of the section steps (beam stiffer)
     assert solid[:4:2] == pytest.approx(beam[:4:2], rel=0.04)
     assert 0.0 < beam[4] / solid[4] - 1.0 < 0.08
+
+
+def test_a_tapered_cantilever_agrees_with_the_tapered_beam_element():
+    # a 100 mm cone from 30 to 15 mm: the solid's profile follows the taper exactly
+    asm = Assembly("cone")
+    cone = asm.add(BeamSegment("cone", 0.1, (0.03, 0.015), 0.0, STEEL, elements=40))
+    asm.connect(asm.add(Clamp("root")).a, cone.a)
+    beam = beam_modes(asm, 4)[::2]
+    solid = solid_modes(asm, 4, size=0.002)[::2]
+    assert solid == pytest.approx(beam, rel=0.02)
+    # thick at the root and light at the tip, the cone is stiffer in bending than a uniform bar of its mean
+    # diameter
+    assert solid[0] > solid_modes(bar(0.1, 0.0225), 2, size=0.002)[0]
 
 
 def test_bearing_rings_meshed_as_a_bonded_solid_match_the_seat_of_the_beam_model():
