@@ -157,3 +157,11 @@ def test_thesis_variants_keep_the_documented_inputs():
         maxmill(bearings="rings")
     drill = drill_spindle(True, variant="thesis")
     assert drill["lower_bearing"].ring_geometry().bore == drill["spindle_socket"].outer_diameter
+
+
+def test_the_optimum_of_table_3_10_cannot_raise_the_tool_mode():
+    # a thinner tool (8 mm) lowers the tool mode more than the shorter overhang (55 mm) raises it
+    case = cases.optimum_design()
+    row = case.row("optimum over original: tool mode (most compliant at the tool tip)")
+    assert row.value < 1.0 < row.thesis
+    assert row.value == pytest.approx((8 / 12) * (60 / 55) ** 2, rel=0.1)

@@ -163,7 +163,8 @@ def cmd_drill(args: argparse.Namespace) -> int:
     out = Outputs(plot=args.plot)
     metrics = drill_metrics()
     print(f"{'':24s} {'original':>12s} {'modified':>12s}")
-    designs = {"original": drill_spindle(), "modified": drill_spindle(modified=True)}
+    designs = {"original": drill_spindle(variant=args.variant),
+               "modified": drill_spindle(modified=True, variant=args.variant)}
     modes = {k: asm.fe().natural_frequencies(6)[::2] for k, asm in designs.items()}
     for k in range(3):
         print(f"{f'mode {k + 1} (Hz)':24s} {modes['original'][k]:12.1f} {modes['modified'][k]:12.1f}")
@@ -245,5 +246,7 @@ def add_parser(sub) -> None:
     p.set_defaults(func=cmd_pd)
 
     p = commands.add_parser("drill", help="the drill spindle, original against modified")
+    p.add_argument("--variant", default="library", choices=["library", "thesis"],
+                   help="the library's drill spindle or the thesis's case (bearing rings held, see docs)")
     p.add_argument("--plot", help="write both lobe diagrams to this PNG file")
     p.set_defaults(func=cmd_drill)

@@ -173,8 +173,8 @@ def reference_spindle() -> Case:
     )
     return Case(
         "Reference spindle: natural frequencies", "sec. 3.3.1 (l. 2802-3235), Table 3.3",
-        "maxmill(variant='thesis'): Table 3.3, the 90 mm span of chapter 4, HSS density, undamped eq. 3.15 "
-        "bearings (see spindlekit.assemblies.maxmill)", rows,
+        "``maxmill(variant='thesis')``: Table 3.3, the 90 mm span of chapter 4, HSS density, undamped eq. 3.15 "
+        "bearings (see :func:`spindlekit.assemblies.maxmill`)", rows,
         ("The thesis gives one 'first mode' per method (2056 Hz by 1-D FE, 2028 by RCSA, 2047 by 3-D FE, 1998 by "
          "test) and a second one for the 3-D model (2665) and the test (2590). Its own inputs give two modes in "
          "that range: the spindle's tail behind the rear bearing of the 90 mm span, and the tool. The tail mode "
@@ -224,7 +224,7 @@ def mesh_study() -> Case:
                     "Guyan reduction raises the frequency (difference from the full model of the same mesh)"))
     return Case(
         "Reference spindle: mesh convergence", "Table 3.2 (l. 2844-2870)",
-        "maxmill(variant='thesis', element_length=...): the dominant tool-tip mode", tuple(rows),
+        "``maxmill(variant='thesis', element_length=...)``: the dominant tool-tip mode", tuple(rows),
         ("The thesis's values rise from 3 to 5 elements and fall again; refining a conforming mesh can only "
          "lower the frequencies (Rayleigh-Ritz), so its meshes were not nested. spindlekit's fall monotonically "
          "and converge as the fourth power of the element length.",))
@@ -278,8 +278,31 @@ def joint_study() -> Case:
     )
     return Case(
         "Reference spindle: joint stiffness", "sec. 3.3.1.e (l. 3236-3362), Table 3.4",
-        "maxmill(variant='thesis', holder_spindle_stiffness=..., tool_holder_stiffness=...): the springs spread "
+        "``maxmill(variant='thesis', holder_spindle_stiffness=..., tool_holder_stiffness=...)``: the springs spread "
         "as interface layers over the 30 mm taper and the 20 mm shank", rows)
+
+
+@functools.lru_cache(maxsize=None)
+def optimum_design() -> Case:
+    """Sec. 3.3.3, Table 3.10: the optimised spindle-tool parameters against the original."""
+    original = _tip(maxmill(variant="thesis"))
+    # Table 3.10's harmony-search optimum with the standard 8 mm tool the thesis then takes (l. 4646), on
+    # the 280 mm shaft of its design study (l. 3606); the interface stiffness read as N/mm, three springs
+    optimum = _tip(maxmill(variant="thesis", tool_overhang=0.055, bearing_span=0.23537, tool_diameter=0.008,
+                           holder_spindle_stiffness=3 * 1.43e10, preload=1108.21, spindle_length=0.280))
+    cantilever = (0.008 / 0.012) * (0.060 / 0.055) ** 2
+    rows = (
+        Row("optimum over original: tool mode (most compliant at the tool tip)", "l. 4646-4654", 2284.0 / 2058.0,
+            optimum.most_compliant / original.most_compliant, "",
+            f"a solid round cantilever's frequency goes as d / L^2: the 8 mm tool 55 mm out is "
+            f"{cantilever:.2f} times the 12 mm one 60 mm out; the optimum cannot raise the tool mode"),
+        Row("optimum over original: dominant tool-tip mode", "l. 4646-4654", 2284.0 / 2058.0,
+            optimum.dominant / original.dominant, "", ""),
+    )
+    return Case(
+        "Reference spindle: optimum design", "sec. 3.3.3, Table 3.10 (l. 4610-4662)",
+        "``maxmill(variant='thesis')`` with Table 3.10's harmony-search optimum (tool overhang 55 mm, bearing span "
+        "235.37 mm, 8 mm tool, interface 1.43e7 N/mm, preload 1108 N) on a 280 mm shaft", rows)
 
 
 # -- drill spindle ------------------------------------------------------------------------------------------------------
@@ -313,9 +336,9 @@ def drill() -> Case:
         ]
     return Case(
         "Drill spindle: original and modified", "sec. 3.3.4 (l. 4669-4896), Table 3.11",
-        "drill_spindle(modified, variant='thesis'): bearings as bonded rings held outside (the 3-D model's boundary "
+        "``drill_spindle(modified, variant='thesis')``: bearings as bonded rings held outside (the 3-D model's boundary "
         "condition), 174 mm splined top (set from Table 3.11's 289 Hz), other dimensions as the library's "
-        "(see spindlekit.assemblies.drill_spindle)", tuple(rows),
+        "(see :func:`spindlekit.assemblies.drill_spindle`)", tuple(rows),
         ("Table 3.11's columns share a pair near 1 kHz (985/1025 and 997/1010 Hz), and their lowest pairs are "
          "split (289/350, 464/501 Hz), as a splined, non-round shaft would be. The reading that fits: the "
          "fundamental the thesis reports (301 -> 444 Hz by beam FE, 289 -> 464 Hz by 3-D FE) is the splined top "
@@ -362,7 +385,7 @@ def beam_versus_solid() -> Case:
                             "beam against solid (the solid's value in the thesis column)"))
     return Case(
         "Beam model against the solid of revolution", "the thesis's 3-D FE column (secs. 3.3.1.c, 3.3.4)",
-        "spindlekit.validation.solid_modes (3-D elasticity, first circumferential harmonic, quadratic triangles "
+        ":func:`spindlekit.validation.solid_modes` (3-D elasticity, first circumferential harmonic, quadratic triangles "
         "of 4 mm) against the Timoshenko beam model of the same assembly", tuple(rows),
         ("The solid has the beam model's supports (its bearings act through their own FE stamps on the "
          "section's rigid-body motion) or, where marked, the bearings' rings meshed and held. The beam is "
@@ -423,7 +446,7 @@ def chapter4_lobes() -> Case:
     return Case(
         "Stability lobes and cutting tests", "secs. 4.1, 4.5 (l. 5225-5330, 7015-7300), Tables 4.1, 4.3",
         "zero-order lobes (Altintas & Budak 1995), slot milling with four teeth, Kt and Kr from Ks = 750 N/mm^2 at "
-        "a 75 deg force angle (spindlekit.process.reference)", rows)
+        "a 75 deg force angle (:mod:`spindlekit.process.reference`)", rows)
 
 
 # -- absorber, chapter 5 ---------------------------------------------------------------------------------------------------
@@ -473,7 +496,7 @@ def absorber() -> Case:
     ]
     return Case(
         "Tuned absorber", "sec. 5.2 (l. 7525-7850)",
-        "maxmill(variant='thesis') with a 1 kg Absorber on the spindle 128.875 mm from its rear end (the site of "
+        "``maxmill(variant='thesis')`` with a 1 kg ``Absorber`` on the spindle 128.875 mm from its rear end (the site of "
         "the thesis's optimum; its first absorber has no stated site)", tuple(rows),
         ("The printed absorber, 1 kg on 1.5e5 N/m, is tuned to 62 Hz and cannot touch a 2 kHz mode. Read in N/mm "
          "(1.5e8 N/m, 1500 N s/m), it is tuned to 1.95 kHz, just above the spindle-tail mode it damps, and it "
@@ -481,4 +504,4 @@ def absorber() -> Case:
          "tuned to 2.2 kHz). The thesis's stiffnesses of absorbers and joints are in N/mm.",))
 
 
-ALL_CASES = (reference_spindle, mesh_study, joint_study, drill, beam_versus_solid, chapter4_lobes, absorber)
+ALL_CASES = (reference_spindle, mesh_study, joint_study, optimum_design, drill, beam_versus_solid, chapter4_lobes, absorber)

@@ -88,8 +88,7 @@ def _section(title: str, level: str = "-") -> list[str]:
 
 def _case(case: thesis_cases.Case) -> list[str]:
     lines = _section(case.title)
-    lines += [f"*Thesis:* {case.where}. *Model:* ``{case.model}``." if "(" not in case.model[:6] else
-              f"*Thesis:* {case.where}. *Model:* {case.model}.", ""]
+    lines += [f"*Thesis:* {case.where}. *Model:* {case.model}.", ""]
     rows = []
     for r in case.rows:
         difference = "--" if r.difference is None else f"{100 * r.difference:+.1f} %"
