@@ -6,7 +6,23 @@ from spindlekit.assemblies.maxmill import maxmill
 
 
 def maxmill_thesis(**options):
-    """:func:`maxmill` with ``variant="thesis"`` (for the command line catalogue)."""
+    """:func:`maxmill` with ``variant="thesis"`` (for the command line catalogue).
+
+    Parameters
+    ----------
+    **options
+        The other keywords of :func:`maxmill`.
+
+    Returns
+    -------
+    Assembly
+        The reference spindle read literally from the thesis.
+
+    Examples
+    --------
+    >>> maxmill_thesis().name == maxmill(variant="thesis").name
+    True
+    """
     return maxmill(variant="thesis", **options)
 
 

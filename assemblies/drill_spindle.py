@@ -142,6 +142,23 @@ def ball_bearing_tilt_stiffness(axial_stiffness: float, pitch_diameter: float) -
     pitch radius ``r_p = pitch_diameter / 2``: a tilt ``theta`` moves the ball at
     angle ``psi`` axially by ``r_p theta sin(psi)``, and the mean of
     ``sin^2(psi)`` over the balls is 1/2.
+
+    Parameters
+    ----------
+    axial_stiffness
+        Axial stiffness of the row of balls, N/m.
+    pitch_diameter
+        Pitch diameter of the ball set, m.
+
+    Returns
+    -------
+    float
+        The tilt stiffness, N m/rad.
+
+    Examples
+    --------
+    >>> ball_bearing_tilt_stiffness(1e7, 0.04)
+    2000.0
     """
     owner = "ball_bearing_tilt_stiffness"
     axial_stiffness = checks.positive(owner, "axial_stiffness", axial_stiffness)
@@ -277,15 +294,63 @@ def drill_spindle(
 
 
 def drill_spindle_modified(**options) -> Assembly:
-    """:func:`drill_spindle` with ``modified=True`` (for the command line catalogue)."""
+    """:func:`drill_spindle` with ``modified=True`` (for the command line catalogue).
+
+    Parameters
+    ----------
+    **options
+        The other keywords of :func:`drill_spindle`.
+
+    Returns
+    -------
+    Assembly
+        The spindle, named ``drill_spindle_modified``.
+
+    Examples
+    --------
+    >>> drill_spindle_modified().name == drill_spindle(modified=True).name == "drill_spindle_modified"
+    True
+    """
     return drill_spindle(True, **options)
 
 
 def drill_spindle_thesis(**options) -> Assembly:
-    """:func:`drill_spindle` with ``variant="thesis"`` (for the command line catalogue)."""
+    """:func:`drill_spindle` with ``variant="thesis"`` (for the command line catalogue).
+
+    Parameters
+    ----------
+    **options
+        The other keywords of :func:`drill_spindle`.
+
+    Returns
+    -------
+    Assembly
+        The spindle, named ``drill_spindle_thesis``.
+
+    Examples
+    --------
+    >>> drill_spindle_thesis().name == drill_spindle(variant="thesis").name == "drill_spindle_thesis"
+    True
+    """
     return drill_spindle(False, variant="thesis", **options)
 
 
 def drill_spindle_modified_thesis(**options) -> Assembly:
-    """:func:`drill_spindle` with ``modified=True, variant="thesis"`` (for the command line catalogue)."""
+    """:func:`drill_spindle` with ``modified=True, variant="thesis"`` (for the command line catalogue).
+
+    Parameters
+    ----------
+    **options
+        The other keywords of :func:`drill_spindle`.
+
+    Returns
+    -------
+    Assembly
+        The spindle, named ``drill_spindle_modified_thesis``.
+
+    Examples
+    --------
+    >>> drill_spindle_modified_thesis().name == drill_spindle(modified=True, variant="thesis").name == "drill_spindle_modified_thesis"
+    True
+    """
     return drill_spindle(True, variant="thesis", **options)

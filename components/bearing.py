@@ -62,8 +62,21 @@ class BearingGeometry:
 class RingGeometry:
     """A bearing's rings as one solid annulus: fitted on the shaft over ``width``, held at its outer surface.
 
-    ``bore`` is the inner diameter (the shaft's seat), ``outer_diameter``
-    the outer race's, both m; ``width`` m.
+    Attributes
+    ----------
+    bore
+        Inner diameter (the shaft's seat), m.
+    outer_diameter
+        Outer diameter of the outer ring, m.
+    width
+        Width of the rings, m.
+    material
+        Material of the rings.
+
+    Examples
+    --------
+    >>> Bearing.solid_ring("lower", 0.025, 0.052, 0.015).ring_geometry().outer_diameter
+    0.052
     """
 
     bore: float
@@ -116,6 +129,32 @@ def ring_shear_tilt_stiffness(bore: float, outer_diameter: float, width: float, 
     ``pi G w a^2 (a^2 + b^2) / (b^2 - a^2) theta`` over the width ``w``.
     It adds to the tilt stiffness ``k' w^3 / 12`` of the radial foundation
     (:func:`ring_radial_stiffness`, :func:`seat_foundation`).
+
+    Parameters
+    ----------
+    bore
+        Inner diameter of the annulus (the shaft's seat), m.
+    outer_diameter
+        Outer diameter, m (held).
+    width
+        Width of the seat, m.
+    material
+        Material of the annulus.
+
+    Returns
+    -------
+    float
+        The moment stiffness, N m/rad.
+
+    Examples
+    --------
+    The rings of a 6205 bearing (25/52 mm, 15 mm wide), steel: on a seat this
+    narrow the shear term is more than twice the radial foundation's ``k' w^3 / 12``:
+
+    >>> shear = ring_shear_tilt_stiffness(0.025, 0.052, 0.015, STEEL)
+    >>> foundation = ring_radial_stiffness(0.025, 0.052, STEEL) * 0.015**3 / 12
+    >>> round(shear / 1e6, 3), round(shear / foundation, 2)
+    (0.952, 2.31)
     """
     owner = "ring_shear_tilt_stiffness"
     a = checks.positive(owner, "bore", bore) / 2.0
@@ -135,6 +174,24 @@ def seat_foundation(width: float) -> np.ndarray:
     cubic (Hermite) deflection of the shaft between the edges:
     ``(k / w) int N^T N dz``. It resists a rigid translation with ``k`` and a
     rigid tilt with ``k w^2 / 12``.
+
+    Parameters
+    ----------
+    width
+        Width of the seat, m.
+
+    Returns
+    -------
+    numpy.ndarray
+        The symmetric 4 x 4 shape matrix, per N/m of total stiffness.
+
+    Examples
+    --------
+    >>> w = 0.015
+    >>> shape = seat_foundation(w)
+    >>> translation, tilt = np.array([1.0, 0.0, 1.0, 0.0]), np.array([-w / 2, 1.0, w / 2, 1.0])
+    >>> round(float(translation @ shape @ translation), 12), round(float(tilt @ shape @ tilt * 12 / w**2), 12)
+    (1.0, 1.0)
     """
     w = width
     return np.array([[156.0, 22.0 * w, 54.0, -13.0 * w],

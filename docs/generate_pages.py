@@ -34,6 +34,7 @@ PACKAGES = [
     ("spindlekit.fmu.cosimulation", "Co-simulation"),
     ("spindlekit.fmu.reference", "The native run the FMU is validated against"),
     ("spindlekit.symbolic", "Symbolic element matrices"),
+    ("spindlekit.validation", "Validation: the solid-of-revolution cross-check"),
     ("spindlekit.errors", "Errors and warnings"),
     ("spindlekit.conventions", "Conventions"),
     ("spindlekit", "The top-level package"),
@@ -136,7 +137,8 @@ def write_cli(path: Path) -> None:
 #: so that a page landing (or not yet landed) never breaks the warnings-as-errors build.
 CONTRIBUTED = {
     "Extend and check": ["components", "symbolic"],
-    "Evidence": ["validation", "performance", "reliability", "benchmarks"],
+    "Evidence": ["validation", "thesis_cases", "solid_model", "bearing_seats", "performance", "reliability",
+                 "benchmarks"],
 }
 
 

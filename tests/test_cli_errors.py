@@ -74,6 +74,9 @@ BAD_ARGUMENTS = [
     (["design", "optimize", "--maxiter", "0"], "--maxiter"),
     (["design", "absorber", "--mass", "-0.1"], "--mass"),
     (["design", "pd", "--cutoff", "-50"], "--cutoff"),
+    (["solid", "-n", "0"], "-n"),
+    (["solid", "--size", "-0.004"], "--size"),
+    (["solid", "nonexistent"], "unknown assembly"),
     (["demo", "--unknown-option"], "unrecognized"),
 ]
 

@@ -140,7 +140,9 @@ def test_flexible_joints_and_continua_without_material_are_refused():
 
 def test_the_solid_command_prints_beam_and_solid(capsys):
     assert main(["solid", "maxmill", "-n", "2", "--size", "0.006"]) == 0
-    rows = [line.split() for line in capsys.readouterr().out.strip().splitlines()[1:]]
+    out = capsys.readouterr().out.strip().splitlines()
+    assert out[0].startswith("maxmill: bending modes")
+    rows = [line.split() for line in out[2:]]
     asm = maxmill()
     assert [float(r[1]) for r in rows] == pytest.approx(beam_modes(asm, 4)[::2], abs=0.06)
     assert [float(r[2]) for r in rows] == pytest.approx(solid_modes(asm, 4, size=0.006)[::2], abs=0.06)

@@ -68,7 +68,20 @@ class ToolTipModes:
 
     @classmethod
     def from_modal(cls, modal: ModalModel, direction: str = "x") -> "ToolTipModes":
-        """The modes of a modal model in one of its directions."""
+        """The modes of a modal model in one of its directions.
+
+        Parameters
+        ----------
+        modal
+            A modal model with mass-normalised shapes at the tool tip.
+        direction
+            One of its directions.
+
+        Returns
+        -------
+        ToolTipModes
+            The modes that act in that direction, ascending.
+        """
         if direction not in modal.directions:
             raise ParameterError(f"ToolTipModes: parameter 'direction' ({direction!r}) is not a direction of the "
                                  f"modal model ({modal.directions})")
@@ -83,7 +96,34 @@ class ToolTipModes:
 
     @classmethod
     def from_fe(cls, fe: Any, port: Any = None, direction: str = "x", n_modes: int = 12) -> "ToolTipModes":
-        """The ``n_modes`` lowest modes of an FE model at a port (default: its assembly's tool tip)."""
+        """The ``n_modes`` lowest modes of an FE model at a port (default: its assembly's tool tip).
+
+        Parameters
+        ----------
+        fe
+            An FE model (:meth:`Assembly.fe <spindlekit.model.assembly.Assembly.fe>`).
+        port
+            The port (default: the assembly's tool tip).
+        direction
+            ``"x"`` or ``"y"``.
+        n_modes
+            How many of the lowest modes to rank.
+
+        Returns
+        -------
+        ToolTipModes
+            The modes as that port sees them.
+
+        Examples
+        --------
+        The reference spindle's tool tip is dominated by a mode above its lowest:
+
+        >>> from spindlekit.assemblies import maxmill
+        >>> asm = maxmill()
+        >>> modes = ToolTipModes.from_fe(asm.fe(), asm.tool_tip)
+        >>> bool(modes.dominant > modes.lowest), round(modes.dominant, -1)
+        (True, 2130.0)
+        """
         n_modes = checks.integer_at_least("ToolTipModes", "n_modes", n_modes, 1)
         return cls.from_modal(fe.modal_model(port, directions=(direction,), n_modes=n_modes), direction)
 
@@ -118,12 +158,37 @@ class ToolTipModes:
         return float(self.frequencies[self.most_compliant_index])
 
     def first_tool_tip_mode(self, share: float = TOOL_TIP_SHARE) -> float:
-        """The lowest natural frequency whose tool-tip peak is at least ``share`` of the dominant one's, Hz."""
+        """The lowest natural frequency whose tool-tip peak is at least ``share`` of the dominant one's, Hz.
+
+        Parameters
+        ----------
+        share
+            The least share of the dominant mode's peak, in (0, 1]
+            (default :data:`TOOL_TIP_SHARE`, 0.1).
+
+        Returns
+        -------
+        float
+            The first tool-tip mode's natural frequency, Hz.
+        """
         share = checks.open_interval("ToolTipModes", "share", share, 0.0, 1.0 + 1e-12)
         return float(self.frequencies[np.nonzero(self.share >= share)[0][0]])
 
     def summary(self) -> str:
-        """One line naming the lowest mode and the dominant tool-tip mode."""
+        """One line naming the lowest mode and the dominant tool-tip mode.
+
+        Returns
+        -------
+        str
+            The lowest mode with its tool-tip share and, when it is another
+            one, the dominant tool-tip mode with its static modal compliance.
+
+        Examples
+        --------
+        >>> modal = ModalModel.from_modes(x=[(300.0, 0.02, 5e9), (1400.0, 0.02, 3e7)])
+        >>> ToolTipModes.from_modal(modal).summary()
+        'lowest mode 300.0 Hz (tool-tip share 0.6 %); dominant tool-tip mode 1400.0 Hz (x, static modal compliance 3.333e-08 m/N)'
+        """
         low, dom = 0, self.dominant_index
         text = f"lowest mode {self.frequencies[low]:.1f} Hz (tool-tip share {100.0 * self.share[low]:.3g} %)"
         if dom == low:

@@ -31,7 +31,29 @@ from spindlekit.validation.solid import beam_modes, solid_modes
 
 @dataclass(frozen=True)
 class Row:
-    """One comparison: a quantity, the thesis's value and where it is stated, spindlekit's value, the reason."""
+    """One comparison: a quantity, the thesis's value and where it is stated, spindlekit's value, the reason.
+
+    Attributes
+    ----------
+    quantity
+        What is compared.
+    source
+        Where the thesis states it (a line of ``seed/thesis.txt``, a table).
+    thesis
+        The thesis's value (``None``: the thesis gives none).
+    value
+        spindlekit's value.
+    unit
+        Their unit.
+    reason
+        Why they differ, or what the value is.
+
+    Examples
+    --------
+    >>> row = Row("first mode", "l. 2870", 2056.0, 2035.4, "Hz")
+    >>> round(row.difference, 4)
+    -0.01
+    """
 
     quantity: str
     source: str
@@ -48,7 +70,27 @@ class Row:
 
 @dataclass(frozen=True)
 class Case:
-    """A case of the thesis: a title, where it is, what the model is, and its rows."""
+    """A case of the thesis: a title, where it is, what the model is, and its rows.
+
+    Attributes
+    ----------
+    title
+        The case.
+    where
+        Its section, lines and tables in the thesis.
+    model
+        The spindlekit model it is compared with.
+    rows
+        The comparisons (:class:`Row`).
+    notes
+        Findings, one paragraph each.
+
+    Examples
+    --------
+    >>> case = Case("tool", "Table 3.3", "a cantilever", (Row("first mode", "l. 1", 100.0, 101.0, "Hz"),))
+    >>> case.row("first mode").value
+    101.0
+    """
 
     title: str
     where: str

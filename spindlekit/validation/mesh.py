@@ -23,7 +23,7 @@ from spindlekit.validation.profile import RADIUS_TOLERANCE, Region, intervals
 
 @dataclass(frozen=True)
 class ProfileMesh:
-    """A triangulated profile.
+    """A triangulated profile (made by :func:`mesh_profile`).
 
     Attributes
     ----------
@@ -85,6 +85,21 @@ def mesh_profile(regions: list[Region], stations: list[float], size: float, radi
         Largest element edge along z and along r, m.
     radial_elements
         Least number of elements across each material interval.
+
+    Returns
+    -------
+    ProfileMesh
+        The conforming triangulation.
+
+    Examples
+    --------
+    A solid bar 100 mm long, 20 mm thick, 5 mm elements, a node row at 42 mm:
+
+    >>> from spindlekit.components import STEEL
+    >>> from spindlekit.validation.profile import Region
+    >>> mesh = mesh_profile([Region("bar", 0.0, 0.1, (0.01, 0.01), (0.0, 0.0), STEEL)], [0.042], 0.005)
+    >>> mesh.z_lines.size, bool(np.any(np.isclose(mesh.z_lines, 0.042))), mesh.triangles.shape[0]
+    (22, True, 3)
     """
     if not (isinstance(size, (int, float)) and math.isfinite(size) and size > 0):
         raise ParameterError(f"solid mesh: parameter 'size' must be a positive length in m, got {size!r}")

@@ -29,7 +29,25 @@ RADIUS_TOLERANCE = 1e-7
 class Region:
     """A stretch of one continuum in the assembly frame: a ring of linearly varying radii.
 
-    ``outer`` and ``inner`` are the radii (m) at ``z0`` and ``z1``.
+    Attributes
+    ----------
+    owner
+        Name of the component it belongs to.
+    z0, z1
+        Axial extent in the assembly frame, m.
+    outer, inner
+        Outer and inner radii (m) at ``z0`` and ``z1``.
+    material
+        Its material.
+
+    Examples
+    --------
+    A taper from 20 mm to 10 mm outside, 4 mm bore:
+
+    >>> from spindlekit.components import STEEL
+    >>> g = Region("taper", 0.0, 0.1, (0.010, 0.005), (0.002, 0.002), STEEL)
+    >>> round(g.outer_at(0.05), 6), g.contains(0.006, 0.05), g.covers(0.02, 0.08)
+    (0.0075, True, True)
     """
 
     owner: str
@@ -62,7 +80,19 @@ class Region:
 
 
 def material_of(component: "Component") -> "Material":
-    """The material a continuum is made of (its ``material`` attribute)."""
+    """The material a continuum is made of (its ``material`` attribute).
+
+    Parameters
+    ----------
+    component
+        A component with a continuum.
+
+    Returns
+    -------
+    Material
+        Its material; a component without one raises
+        :class:`~spindlekit.errors.UnsupportedError`.
+    """
     material = getattr(component, "material", None)
     needed = ("youngs_modulus", "poisson_ratio", "density")
     if material is None or not all(hasattr(material, a) for a in needed):
@@ -81,6 +111,29 @@ def regions_of(assembly: "Assembly") -> list[Region]:
     taper modelled as a cylinder of its mean diameter), the bore is closed
     onto it with the outer part's material, so that the solid is bonded over
     the fit as the beam model is.
+
+    Parameters
+    ----------
+    assembly
+        The assembly.
+
+    Returns
+    -------
+    list of Region
+        One region per stretch of every continuum.
+
+    Examples
+    --------
+    A tool held 30 mm deep in a holder's bore:
+
+    >>> from spindlekit import Assembly
+    >>> from spindlekit.components import BeamSegment
+    >>> asm = Assembly("pair")
+    >>> holder = asm.add(BeamSegment("holder", 0.08, 0.04, 0.012))
+    >>> tool = asm.add(BeamSegment("tool", 0.09, 0.012))
+    >>> _ = asm.connect(holder.b, tool.a, overlap=0.03)
+    >>> [(g.owner, round(g.z0, 3), round(g.z1, 3)) for g in regions_of(asm)]
+    [('holder', 0.0, 0.05), ('holder', 0.05, 0.08), ('tool', 0.05, 0.14)]
     """
     layout = assembly.layout()
     regions = []
@@ -133,6 +186,28 @@ def intervals(regions: list[Region], z_low: float, z_high: float, z: float) -> l
     Intervals that overlap (a fit with interference) are merged; parts that
     only touch stay separate intervals, which share the nodes on the
     touching surface (bonded).
+
+    Parameters
+    ----------
+    regions
+        The profile's regions.
+    z_low, z_high
+        The slab, m.
+    z
+        Where in the slab to take the radii, m.
+
+    Returns
+    -------
+    list of tuple of float
+        ``(inner, outer)`` radii, m, ascending.
+
+    Examples
+    --------
+    >>> from spindlekit.components import STEEL
+    >>> shaft = Region("shaft", 0.0, 0.1, (0.01, 0.01), (0.0, 0.0), STEEL)
+    >>> ring = Region("ring", 0.02, 0.04, (0.02, 0.02), (0.01, 0.01), STEEL)
+    >>> intervals([shaft, ring], 0.02, 0.04, 0.03)
+    [(0.0, 0.01), (0.01, 0.02)]
     """
     spans = sorted((g.inner_at(z), g.outer_at(z)) for g in regions if g.covers(z_low, z_high))
     merged: list[list[float]] = []

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from spindlekit import Assembly
+from spindlekit.files import atomic_open
 from spindlekit.components import STEEL, BeamSegment, Bearing, Clamp, CuttingProcess, EndMill, cowper_shear_coefficient
 from spindlekit.results import ModalModel
 from spindlekit.stability import lobes
@@ -29,8 +30,6 @@ from spindlekit.validation.solid import DEFAULT_SIZE, beam_modes, solid_modes
 PAGE = Path("docs") / "validation.rst"
 
 _HEADER = """\
-:orphan:
-
 .. This page is written by ``python -m spindlekit.validation.report``; do not edit it by hand.
    tests/test_validation_report.py fails when it differs from what the code computes.
 
@@ -110,7 +109,16 @@ def _bar(length: float, d: float, clamped: bool) -> Assembly:
 
 
 def closed_forms() -> list[list[str]]:
-    """Rows ``[case, reference, value, difference]`` of the closed-form checks."""
+    """The closed-form checks of the beam and solid models, as table rows.
+
+    Returns
+    -------
+    list of list of str
+        Rows ``[case, reference, value, difference]``: Timoshenko's and
+        Euler-Bernoulli's cantilever and free-free frequencies against the
+        beam model and the solid of revolution, and a bearing seat's beam
+        model against the ring meshed as a solid.
+    """
     rows = []
     e, g, rho = STEEL.youngs_modulus, STEEL.shear_modulus, STEEL.density
 
@@ -161,7 +169,14 @@ def closed_forms() -> list[list[str]]:
 
 
 def ross_rows() -> list[list[str]]:
-    """Rows ``[rotor, speed, mode, ROSS, spindlekit, difference]``."""
+    """ROSS against spindlekit on the same rotors, as table rows.
+
+    Returns
+    -------
+    list of list of str
+        Rows ``[rotor, speed, mode, ROSS, spindlekit, difference]`` from the
+        stored ROSS results (:mod:`spindlekit.validation.ross_values`).
+    """
     rows = []
     for name, asm in ross_reference._rotors().items():
         ours = ross_reference.spindlekit_frequencies(asm)
@@ -173,7 +188,14 @@ def ross_rows() -> list[list[str]]:
 
 
 def benchmark_rows() -> list[list[str]]:
-    """Rows ``[case, zoa, sd, fdm]`` of the 1-DOF semi-discretization benchmark."""
+    """The 1-DOF semi-discretization benchmark by three stability methods, as table rows.
+
+    Returns
+    -------
+    list of list of str
+        Rows ``[case, zoa, sd, fdm]``: the slot's first-lobe minimum and its
+        speed, and the limit and kind of boundary at a/D = 0.05.
+    """
     modal = ModalModel.from_modes(x=[(921.99, 0.011, 1.3401e6)])
 
     def process(immersion: float) -> CuttingProcess:
@@ -197,7 +219,14 @@ def benchmark_rows() -> list[list[str]]:
 
 
 def render() -> str:
-    """The whole page."""
+    """The whole validation page, reStructuredText.
+
+    Returns
+    -------
+    str
+        The text of ``docs/validation.rst`` (tests compare the committed
+        page with it).
+    """
     lines = _HEADER.splitlines() + [""]
     lines += _section("Closed forms")
     lines += ["The beam model converges to Timoshenko's exact solution; the solid of revolution (3-D elasticity, "
@@ -238,11 +267,25 @@ def render() -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Write the page (to ``argv[0]`` if given, else ``docs/validation.rst`` under the current directory)."""
+    """Write the page, whole or not at all (:func:`spindlekit.files.atomic_open`).
+
+    Parameters
+    ----------
+    argv
+        ``[path]`` to write it there; empty (or ``None``: the command line's
+        arguments, none given) for ``docs/validation.rst`` under the current directory.
+
+    Returns
+    -------
+    int
+        The exit status, 0.
+    """
     argv = sys.argv[1:] if argv is None else argv
     target = Path(argv[0]) if argv else PAGE
     target.parent.mkdir(parents=True, exist_ok=True)
-    target.write_text(render())
+    text = render()
+    with atomic_open(target) as handle:
+        handle.write(text)
     return 0
 
 

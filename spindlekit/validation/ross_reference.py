@@ -29,6 +29,7 @@ import numpy as np
 
 from spindlekit.errors import UnsupportedError
 from spindlekit.fe.mesh import discretise
+from spindlekit.files import atomic_open
 
 if TYPE_CHECKING:  # pragma: no cover
     from spindlekit.model.assembly import Assembly
@@ -51,6 +52,23 @@ def rotor_definition(assembly: "Assembly") -> dict:
     (SI) rear to front; ``bearings`` rows ``(node, kxx, kyy, cxx, cyy)``.
     Bearings must act at one station without tilt stiffness (ROSS's bearing
     element is translational).
+
+    Parameters
+    ----------
+    assembly
+        The assembly (continua and translational bearings only).
+
+    Returns
+    -------
+    dict
+        ``{"elements": [...], "bearings": [...]}``.
+
+    Examples
+    --------
+    >>> from spindlekit.assemblies import maxmill
+    >>> definition = rotor_definition(maxmill())
+    >>> len(definition["elements"]), [row[0] for row in definition["bearings"]]
+    (38, [0, 19])
     """
     mesh = discretise(assembly)
     layout = assembly.layout()
@@ -89,7 +107,24 @@ def rotor_definition(assembly: "Assembly") -> dict:
 
 
 def ross_frequencies(definition: dict, speeds_rpm=SPEEDS_RPM, n_modes: int = N_MODES) -> dict[float, list[float]]:
-    """Natural frequencies (Hz, ``|lambda| / 2 pi``) of a rotor definition computed by ROSS, per speed."""
+    """Natural frequencies (Hz, ``|lambda| / 2 pi``) of a rotor definition computed by ROSS, per speed.
+
+    Needs ``pip install 'spindlekit[validation]'``.
+
+    Parameters
+    ----------
+    definition
+        A rotor definition (:func:`rotor_definition`).
+    speeds_rpm
+        Speeds, rpm.
+    n_modes
+        How many frequencies per speed.
+
+    Returns
+    -------
+    dict
+        ``{speed: [frequency, ...]}``, Hz ascending.
+    """
     import ross
 
     shaft = []
@@ -108,7 +143,30 @@ def ross_frequencies(definition: dict, speeds_rpm=SPEEDS_RPM, n_modes: int = N_M
 
 
 def spindlekit_frequencies(assembly: "Assembly", speeds_rpm=SPEEDS_RPM, n_modes: int = N_MODES) -> dict:
-    """spindlekit's natural frequencies (``|lambda| / 2 pi``, Hz) of the same rotor, per speed."""
+    """spindlekit's natural frequencies (``|lambda| / 2 pi``, Hz) of the same rotor, per speed.
+
+    Parameters
+    ----------
+    assembly
+        The assembly.
+    speeds_rpm
+        Speeds, rpm.
+    n_modes
+        How many frequencies per speed.
+
+    Returns
+    -------
+    dict
+        ``{speed: [frequency, ...]}``, Hz ascending, as :func:`ross_frequencies`.
+
+    Examples
+    --------
+    >>> from spindlekit.assemblies import maxmill
+    >>> from spindlekit.validation.ross_values import VALUES
+    >>> ours = spindlekit_frequencies(maxmill(), (0.0,), 2)[0.0]
+    >>> [bool(abs(f / r - 1.0) < 1e-3) for f, r in zip(ours, VALUES["maxmill"]["frequencies"][0.0])]
+    [True, True]
+    """
     fe = assembly.fe()
     return {float(s): [float(f) for f in fe.at_speed(s).natural_frequencies(n_modes)] for s in speeds_rpm}
 
@@ -120,7 +178,11 @@ def _rotors() -> dict[str, "Assembly"]:
 
 
 def main() -> None:
-    """Run ROSS on the rotors of :data:`ROTORS` and rewrite :mod:`spindlekit.validation.ross_values`."""
+    """Run ROSS on the rotors of :data:`ROTORS` and rewrite :mod:`spindlekit.validation.ross_values`.
+
+    Needs ``pip install 'spindlekit[validation]'``; run it from a source
+    checkout (it rewrites the module beside this one).
+    """
     values = {}
     for name, asm in _rotors().items():
         definition = rotor_definition(asm)
@@ -131,7 +193,8 @@ def main() -> None:
             f"\n\n#: ROSS version that computed them.\nROSS_VERSION = {ross.__version__!r}\n\n"
             f"#: Per rotor: the ROSS rotor definition and its natural frequencies (Hz) per speed (rpm).\n"
             f"VALUES = {pprint.pformat(values, width=110, compact=True)}\n")
-    Path(__file__).with_name("ross_values.py").write_text(text)
+    with atomic_open(Path(__file__).with_name("ross_values.py")) as handle:
+        handle.write(text)
 
 
 if __name__ == "__main__":

@@ -102,6 +102,26 @@ class SolidModel:
         ``"springs"`` (default): every bearing acts as in the beam model.
         ``"solid"``: bearings that describe their rings are meshed as bonded
         elastic rings with the outer surface held.
+
+    Attributes
+    ----------
+    mesh
+        The triangulated profile (:class:`~spindlekit.validation.mesh.ProfileMesh`).
+
+    Examples
+    --------
+    A free-free steel cylinder 100 mm long and 20 mm thick has rigid-body
+    modes at 0 Hz, then its first bending pair near Timoshenko's 8389 Hz
+    (Euler-Bernoulli: 9207 Hz):
+
+    >>> from spindlekit import Assembly
+    >>> from spindlekit.components import BeamSegment
+    >>> asm = Assembly("cylinder")
+    >>> _ = asm.add(BeamSegment("bar", 0.1, 0.02, elements=10))
+    >>> model = SolidModel(asm, 0.005)
+    >>> f = model.frequencies(6)
+    >>> bool(np.all(f[:4] < 1.0)), bool(f[4] == f[5]), round(float(f[4]) / 1e3, 1)
+    (True, True, 8.4)
     """
 
     def __init__(self, assembly: "Assembly", size: float = DEFAULT_SIZE, *, radial_elements: int = 2,
@@ -296,6 +316,16 @@ class SolidModel:
         For an axisymmetric assembly the x and y modes coincide and every
         frequency appears twice, as in
         :meth:`FEModel.natural_frequencies <spindlekit.fe.model.FEModel.natural_frequencies>`.
+
+        Parameters
+        ----------
+        n_modes
+            How many frequencies to return.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``n_modes`` natural frequencies, Hz, ascending.
         """
         n_modes = checks.integer_at_least("solid model", "n_modes", n_modes, 1)
         mesh, basis, k_s, m_s = self._continuum_matrices()
@@ -445,6 +475,35 @@ def beam_modes(assembly: "Assembly", n_modes: int, element_length: float | None 
     The counterpart of :func:`solid_modes`: ``K phi = w^2 M phi`` of
     :meth:`Assembly.fe <spindlekit.model.assembly.Assembly.fe>` (the
     symmetric part of K, no damping, no gyroscopic terms).
+
+    Parameters
+    ----------
+    assembly
+        The assembly.
+    n_modes
+        How many frequencies to return.
+    element_length
+        Largest FE element, m (default: the assembly's own mesh).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``n_modes`` natural frequencies, Hz, ascending (each bending
+        frequency of an axisymmetric assembly twice, x and y).
+
+    Examples
+    --------
+    The cantilever of :func:`solid_modes`, against Timoshenko's closed form
+    (:func:`~spindlekit.validation.closed_forms.timoshenko_frequencies`), 359.74 Hz:
+
+    >>> from spindlekit import Assembly
+    >>> from spindlekit.components import BeamSegment, Clamp
+    >>> asm = Assembly("cantilever")
+    >>> bar = asm.add(BeamSegment("bar", 0.2, 0.02, elements=20))
+    >>> _ = asm.connect(asm.add(Clamp("root")).a, bar.a)
+    >>> f = beam_modes(asm, 2)
+    >>> bool(abs(f[0] / 359.74 - 1.0) < 1e-4), bool(abs(f[1] - f[0]) < 1e-6 * f[0])
+    (True, True)
     """
     import scipy.linalg as sla
 
