@@ -57,27 +57,59 @@ lubricated contacts, the only damping of the single bearing's tilt).
 
 The thesis variant
 ------------------
-``drill_spindle(variant="thesis")`` reproduces the boundary conditions of the
-thesis's 3-D models (sec. 3.3.4, l. 4837: "the outer races of the bearings
-are fixed while the inner races are allowed to rotate with the spindle"):
-each bearing is its rings bonded to the shaft over the seat and held at the
-outer surface (:meth:`Bearing.solid_ring`; a 62/28 deep-groove bearing's
-rings, 28/58 mm, 16 mm wide, on the 28 mm shaft), so that the seat resists
-tilt as a clamped ring does. The figure with the spindle's dimensions was
-lost in the text extraction (l. 4736-4748); the variant keeps the library's
-dimensions except one: the splined top is 174 mm long (140 mm in the
-library), the length that puts the original spindle's lowest mode, computed
-on the solid of revolution with the rings meshed
-(:func:`spindlekit.validation.solid_modes`), at the 3-D model's 289 Hz
-(Table 3.11). Everything else follows from it -- the
-modified spindle's lowest mode, the tool-side modes, the lobes -- and is
-compared with the thesis on the validation page. No bearing damping (the
-thesis neglects it); the parts' loss factor is 0.04, a damping ratio of
-0.02 as in the drill spindle's lobes (sec. 4.5.2).
+``drill_spindle(variant="thesis")`` is the spindle as the thesis's models
+see it (sec. 3.3.4). What the thesis says, and what follows:
 
-In both variants the lowest mode is not the one the tool tip feels most:
-``spindlekit modes drill_spindle`` lists each mode's share of the tool-tip
-receptance (:class:`spindlekit.results.ToolTipModes`).
+- The fundamental is a tool-tip mode: Fig. 3.57 is the *tool-tip* FRF, in
+  which "the fundamental frequency" moves from 301 Hz to 444 Hz with the
+  second bearing (l. 4818-4824), and the tests hammer the tool tip and compare
+  that first mode (l. 4786-4790, Fig. 3.59). The mode must move the tool.
+- The beam model's bearings are point springs (eq. 3.15, as for the reference
+  spindle): a shaft on one such spring pivots freely, so the original spindle
+  of the beam model has a second support. It is the drive: the splined top
+  runs in the pulley's sleeve, which turns in its own bearing in the head; the
+  3-D model likewise fixes "the outer races of the bearings", plural, for
+  both spindles (l. 4837).
+
+The figure with the dimensions (Fig. 3.52, l. 4736-4748) did not survive the
+text extraction, so these are assumed, none fitted to a thesis frequency:
+
+==============================  ===================================================  =========================
+input                           value                                                source
+==============================  ===================================================  =========================
+parts                           as the library variant (table above)                 assumed (a bench drill
+                                                                                     with an MT2 spindle)
+quill bearing                   centred 90 mm above the spindle nose (library 12     assumed: the nose stands
+                                mm); the spindle body is 78 mm longer (118 mm)       out of the quill
+bearing stiffness               eq. 3.15 for a 6205 (9 balls of 7.938 mm, 15 deg,    thesis eq. 3.15, l. 2839
+                                100 N): 1.04e8 N/m, spread over its 16 mm seat
+                                (:class:`~spindlekit.components.Bearing` ``width``)
+drive sleeve                    the same spring, 10 mm below the top of the spline   assumed (the thesis's
+                                                                                     second support)
+added bearing                   the same, 90 mm above the quill bearing              assumed (Fig. 3.53b)
+damping                         none in the bearings; loss factor 0.04 in the parts  thesis (bearing damping
+                                (damping ratio 0.02)                                 neglected; sec. 4.5.2)
+==============================  ===================================================  =========================
+
+With them the first tool-tip mode is 321 Hz for the original and 397 Hz for
+the modified spindle (thesis: 301 and 444 Hz by beam FE), the spindle
+bending between the drive sleeve and the quill bearing with the tool side
+swinging on it; the tool tip feels it more than any other mode. The thesis's
+modification gains 48 % (its 3-D model 61 %), this one 24 %: a second
+eq. 3.15 spring 90 mm above the first cannot hold the tool side more firmly
+than that, and with the races held rigid (``bearings="rings"``, the 3-D
+boundary condition read literally: each bearing's rings bonded to the shaft
+over the seat and held outside, :meth:`Bearing.solid_ring`, a 62/28 bearing's
+rings, 28/58 mm, 16 mm wide) the single bearing already clamps the tool side
+and the second one gains nothing (601 -> 602 Hz): either the thesis's 3-D
+model did not hold its single bearing's seat rigidly, or its fundamental is
+not the tool-tip mode of Fig. 3.57. The validation page gives the numbers.
+
+The lowest mode is not always the one the tool tip feels most: the library's
+modified spindle has its splined top swinging at 533 Hz, which the tool tip
+barely feels, below its dominant tool-tip mode at 894 Hz.
+``spindlekit modes drill_spindle_modified`` lists each mode's share of the
+tool-tip receptance (:class:`spindlekit.results.ToolTipModes`).
 
 Building your own topology
 --------------------------
@@ -98,7 +130,7 @@ import math
 from spindlekit import checks
 from spindlekit.errors import ParameterError
 from spindlekit.model.assembly import Assembly
-from spindlekit.components import BeamSegment, Bearing, Material
+from spindlekit.components import BeamSegment, Bearing, Material, radial_stiffness_from_geometry
 
 STEEL = Material("steel", youngs_modulus=2.1e11, density=7850.0, poisson_ratio=0.3)
 HSS = Material("HSS", youngs_modulus=2.17e11, density=8100.0, poisson_ratio=0.29)
@@ -128,11 +160,15 @@ LOWER_BEARING_HEIGHT = 0.012
 BEARING_SPACING = 0.090
 #: The thesis variant's seats: a 62/28 bearing's rings (bore, outside diameter, width), m.
 THESIS_RING = (0.028, 0.058, 0.016)
-#: The thesis variant's splined top, m: the solid model's lowest mode is then the 3-D model's 289 Hz (Table 3.11).
-THESIS_SPLINE_LENGTH = 0.174
+#: The thesis variant's quill bearing: its centre above the spindle nose, m (assumed; Fig. 3.52 was lost).
+THESIS_BEARING_HEIGHT = 0.090
+#: The thesis variant's drive sleeve: where it holds the spline, m below the spline's top (assumed).
+THESIS_SLEEVE_DEPTH = 0.010
 #: The thesis variant's structural loss factor: damping ratio 0.02 (sec. 4.5.2).
 THESIS_LOSS_FACTOR = 0.04
 VARIANTS = ("library", "thesis")
+#: How the thesis variant's bearings are modelled: eq. 3.15 springs over their seats, or their rings held.
+BEARING_MODELS = ("springs", "rings")
 
 
 def ball_bearing_tilt_stiffness(axial_stiffness: float, pitch_diameter: float) -> float:
@@ -166,6 +202,12 @@ def ball_bearing_tilt_stiffness(axial_stiffness: float, pitch_diameter: float) -
     return 0.5 * axial_stiffness * (pitch_diameter / 2.0) ** 2
 
 
+def _eq_315_stiffness(preload: float) -> float:
+    """Radial stiffness of the 6205 by thesis eq. 3.15, N/m."""
+    balls, ball_diameter, _ = BEARING_6205
+    return radial_stiffness_from_geometry(balls, ball_diameter, CONTACT_ANGLE_DEG, preload)
+
+
 def _bearing(name: str, preload: float, damping: float, loss_factor: float) -> Bearing:
     balls, ball_diameter, pitch_diameter = BEARING_6205
     plain = Bearing.from_geometry(name, balls, ball_diameter, CONTACT_ANGLE_DEG, preload, damping)
@@ -184,7 +226,9 @@ def drill_spindle(
     bearing_damping: float | None = None,
     bearing_loss_factor: float | None = None,
     loss_factor: float | None = None,
-    spline_length: float | None = None,
+    spline_length: float = SPLINE[0],
+    bearing_height: float | None = None,
+    bearings: str = "springs",
     element_length: float = 0.010,
 ) -> Assembly:
     """The bench drill spindle with a 12 mm end mill (module notes), original or modified.
@@ -196,15 +240,17 @@ def drill_spindle(
         added bearing ``bearing_spacing`` above it in a collar.
     variant
         ``"library"``: single-row ball bearings at one station each, tilt
-        resisted by the ball set. ``"thesis"``: the thesis's 3-D boundary
-        conditions, the bearings' rings bonded over the seat and held (see
-        the module notes).
+        resisted by the ball set, the spline free in its sleeve.
+        ``"thesis"``: the spindle of the thesis's models, eq. 3.15 bearings
+        over their seats and the spline held by the drive sleeve (see the
+        module notes).
     tool_overhang
         Length of the tool out of the collet, m (53 mm: an 83 mm end mill held over 30 mm).
     bearing_spacing
         Distance between the two bearings of the modified spindle, m.
     preload
-        Axial preload of each bearing, N.
+        Axial preload of each bearing (and, in the thesis variant, of the
+        drive sleeve's), N.
     bearing_damping
         Radial viscous damping of each bearing, N s/m (library 500, thesis 0).
     bearing_loss_factor
@@ -213,7 +259,16 @@ def drill_spindle(
     loss_factor
         Structural loss factor of the shaft, chuck and tool (library 0.01, thesis 0.04).
     spline_length
-        Length of the splined top, m (library 140 mm, thesis 174 mm).
+        Length of the splined top, m.
+    bearing_height
+        Height of the (lower) bearing's centre above the spindle nose, m
+        (library 12 mm, thesis 90 mm); the spindle body grows with it, so
+        that the quill above the bearing stays as it is.
+    bearings
+        The thesis variant's bearings: ``"springs"`` (eq. 3.15 over their
+        seats, the thesis's beam model) or ``"rings"`` (their rings bonded
+        over the seat and held, the thesis's 3-D boundary condition read
+        literally; :meth:`Bearing.solid_ring`).
     element_length
         Largest FE element, m.
 
@@ -229,6 +284,17 @@ def drill_spindle(
     >>> ratio = modified.fe().static_stiffness(modified.tool_tip) / original.fe().static_stiffness(original.tool_tip)
     >>> bool(ratio > 5)
     True
+
+    The thesis variant's fundamental is its first tool-tip mode (thesis:
+    301 Hz original, 444 Hz modified):
+
+    >>> from spindlekit.results import ToolTipModes
+    >>> for modified in (False, True):
+    ...     asm = drill_spindle(modified, variant="thesis")
+    ...     modes = ToolTipModes.from_fe(asm.fe(), asm.tool_tip)
+    ...     print(f"{modes.first_tool_tip_mode():.0f} Hz, lowest: {modes.lowest == modes.first_tool_tip_mode()}")
+    321 Hz, lowest: True
+    397 Hz, lowest: True
     """
     owner = "drill_spindle"
     if not isinstance(modified, bool):
@@ -242,11 +308,18 @@ def drill_spindle(
         bearing_loss_factor = 0.0 if thesis else BEARING_LOSS_FACTOR
     if loss_factor is None:
         loss_factor = THESIS_LOSS_FACTOR if thesis else LOSS_FACTOR
-    if spline_length is None:
-        spline_length = THESIS_SPLINE_LENGTH if thesis else SPLINE[0]
+    if bearing_height is None:
+        bearing_height = THESIS_BEARING_HEIGHT if thesis else LOWER_BEARING_HEIGHT
+    if bearings not in BEARING_MODELS:
+        raise ParameterError(f"{owner}: parameter 'bearings' must be one of {BEARING_MODELS}, got {bearings!r}")
+    if bearings == "rings" and not thesis:
+        raise ParameterError(f"{owner}: bearings='rings' is the thesis variant's 3-D boundary condition; "
+                             "give variant='thesis'")
     checks.positive(owner, "spline_length", spline_length)
     checks.open_interval(owner, "tool_overhang", tool_overhang, 0.0, 0.150)
-    reach = SOCKET[0] + BODY[0] - LOWER_BEARING_HEIGHT
+    checks.open_interval(owner, "bearing_height", bearing_height, 0.0, 0.200)
+    body_length = BODY[0] + bearing_height - LOWER_BEARING_HEIGHT
+    reach = SOCKET[0] + body_length - bearing_height
     checks.open_interval(owner, "bearing_spacing", bearing_spacing, 0.0, reach)
     checks.positive(owner, "element_length", element_length)
 
@@ -261,7 +334,7 @@ def drill_spindle(
     name = "drill_spindle_modified" if modified else "drill_spindle"
     asm = Assembly(f"{name}_thesis" if thesis else name)
     spline = asm.add(segment("spindle_spline", (spline_length,) + SPLINE[1:], STEEL))
-    body = asm.add(segment("spindle_body", BODY, STEEL))
+    body = asm.add(segment("spindle_body", (body_length,) + BODY[1:], STEEL))
     socket = asm.add(segment("spindle_socket", SOCKET, STEEL))
     arbor = asm.add(segment("arbor", ARBOR, STEEL))
     chuck = asm.add(segment("chuck", CHUCK, STEEL))
@@ -280,14 +353,22 @@ def drill_spindle(
             asm.connect(own, station)
 
     def make(name: str) -> Bearing:
-        if thesis:
+        if bearings == "rings":
             return Bearing.solid_ring(name, *THESIS_RING, STEEL, damping=bearing_damping,
                                       loss_factor=bearing_loss_factor)
+        if thesis:
+            return Bearing(name, _eq_315_stiffness(preload), bearing_damping, loss_factor=bearing_loss_factor,
+                           width=THESIS_RING[2])
         return _bearing(name, preload, bearing_damping, bearing_loss_factor)
 
-    mount(asm.add(make("lower_bearing")), LOWER_BEARING_HEIGHT)
+    mount(asm.add(make("lower_bearing")), bearing_height)
     if modified:
-        mount(asm.add(make("upper_bearing")), LOWER_BEARING_HEIGHT + bearing_spacing)
+        mount(asm.add(make("upper_bearing")), bearing_height + bearing_spacing)
+    if thesis:
+        # the drive sleeve holds the spline (the beam model's second support of the original spindle)
+        sleeve = asm.add(Bearing("drive_sleeve", _eq_315_stiffness(preload), bearing_damping,
+                                 loss_factor=bearing_loss_factor))
+        asm.connect(sleeve.shaft, spline.station(THESIS_SLEEVE_DEPTH))
     asm.default_cuts = [asm.connection("chuck/tool"), asm.connection("socket/arbor")]
     asm.tool_tip = tool.b
     return asm

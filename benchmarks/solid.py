@@ -41,4 +41,5 @@ def study(label: str, asm, rings: str) -> None:
 
 if __name__ == "__main__":
     study("maxmill()", maxmill(), "springs")
-    study("drill_spindle(True, variant='thesis'), rings meshed", drill_spindle(True, variant="thesis"), "solid")
+    study("drill_spindle(True, variant='thesis', bearings='rings'), rings meshed",
+          drill_spindle(True, variant="thesis", bearings="rings"), "solid")

@@ -42,20 +42,26 @@ def test_modes_command_lists_whirl(capsys):
 
 
 def test_modes_command_names_the_lowest_and_the_dominant_tool_tip_mode(capsys):
-    # the thesis drill spindle's lowest mode is its splined top, which the tool tip barely feels
-    assert main(["modes", "drill_spindle_thesis", "-n", "6"]) == 0
+    # the reference spindle's lowest mode is the spindle on its bearings; the tool tip is dominated by another
+    assert main(["modes", "maxmill", "-n", "6"]) == 0
     out = capsys.readouterr().out
     rows = out.strip().splitlines()[1:7]
-    asm = CATALOGUE["drill_spindle_thesis"]()
-    h = asm.fe().frf(asm.tool_tip, freqs=np.linspace(100.0, 3000.0, 5801))
+    asm = CATALOGUE["maxmill"]()
+    h = asm.fe().frf(asm.tool_tip, freqs=np.linspace(100.0, 4000.0, 7801))
     dominant = [row for row in rows if "dominant at the tool tip" in row]
     lowest = [row for row in rows if "<- lowest" in row]
-    assert len(dominant) == 2 and len(lowest) == 2
-    # the dominant tool-tip mode is the peak of the tool-tip receptance; the lowest mode is far below it
+    assert len(dominant) == 2 and len(lowest) == 2 and rows.index(lowest[0]) == 0
+    # the dominant tool-tip mode is the peak of the tool-tip receptance; the lowest mode is below it, smaller there
     assert float(dominant[0].split()[1]) == pytest.approx(h.dominant_peak().frequency, rel=2e-3)
-    assert float(lowest[0].split()[1]) < 0.3 * float(dominant[0].split()[1])
-    assert float(lowest[0].split()[3]) < 1.0  # per cent of the dominant mode's peak
+    assert float(lowest[0].split()[1]) < 0.7 * float(dominant[0].split()[1])
+    assert float(lowest[0].split()[3]) < 100.0  # per cent of the dominant mode's peak
     assert "lowest mode" in out and "dominant tool-tip mode" in out
+    # the thesis drill spindle's lowest mode is the one the tool tip feels most (Fig. 3.57's fundamental)
+    assert main(["modes", "drill_spindle_thesis", "-n", "4"]) == 0
+    out = capsys.readouterr().out
+    rows = out.strip().splitlines()[1:5]
+    assert all("dominant at the tool tip" in row for row in rows[:2]) and "<- lowest" not in out
+    assert "it is the dominant tool-tip mode" in out
 
 
 def test_bad_input_gives_a_message_not_a_traceback(capsys):

@@ -8,6 +8,8 @@ test pins the finding that explains the difference (docs/validation.rst gives th
 
 from __future__ import annotations
 
+import math
+
 import pytest
 
 from spindlekit.assemblies import drill_spindle, maxmill
@@ -98,31 +100,51 @@ def drill():
     return cases.drill()
 
 
-def test_drill_spindle_lowest_mode_within_20_percent_of_the_beam_fe(drill):
-    assert value(drill, "original: lowest mode, beam FE") == pytest.approx(301.0, rel=0.2)
-    assert value(drill, "modified: lowest mode, beam FE") == pytest.approx(444.0, rel=0.2)
-
-
-def test_drill_spindle_3d_reproduction(drill):
-    # the original's 289 Hz sets the splined top's length (a calibration, held to 1 %); the modified
-    # spindle's value then follows within the thesis's own beam-versus-3-D spread
-    assert value(drill, "original: lowest mode, 3-D FE") == pytest.approx(289.0, rel=0.01)
-    assert value(drill, "modified: lowest mode, 3-D FE") == pytest.approx(464.0, rel=DRILL_SPREAD)
-
-
-def test_drill_spindle_tool_side_is_unchanged_by_the_modification_as_table_3_11_shows(drill):
-    # Table 3.11's pair near 1 kHz moves by 2.5 % at most (985/1025 -> 997/1010 Hz)
-    for kind in ("beam", "3-D"):
-        before = value(drill, f"original: dominant tool-tip mode, {kind}")
-        after = value(drill, f"modified: dominant tool-tip mode, {kind}")
-        assert after == pytest.approx(before, rel=0.025)
-    # the lowest mode is the splined top, which the tool tip barely feels
+def _assumption_uncertainty(modified: bool) -> float:
+    """Relative change of the first tool-tip mode when the assumed quill-bearing height moves by 10 mm."""
+    from spindlekit.assemblies.drill_spindle import THESIS_BEARING_HEIGHT
     from spindlekit.results import ToolTipModes
 
-    for modified in (False, True):
-        asm = drill_spindle(modified, variant="thesis")
-        tip = ToolTipModes.from_fe(asm.fe())
-        assert tip.share[0] < 0.01 and tip.dominant > 2.5 * tip.lowest
+    def first(height: float) -> float:
+        asm = drill_spindle(modified, variant="thesis", bearing_height=height)
+        return ToolTipModes.from_fe(asm.fe(), asm.tool_tip).first_tool_tip_mode()
+
+    return abs(first(THESIS_BEARING_HEIGHT + 0.010) / first(THESIS_BEARING_HEIGHT) - 1.0)
+
+
+@pytest.mark.parametrize("modified, thesis", [(False, 301.0), (True, 444.0)], ids=["original", "modified"])
+def test_drill_spindle_first_tool_tip_mode_within_the_thesis_band(drill, modified, thesis):
+    # the band: the thesis's own beam-versus-3-D spread, plus what 10 mm on the one assumed dimension that
+    # matters most (the quill bearing's height; Fig. 3.52 was lost) does; the issue asks for 20 % at most
+    band = DRILL_SPREAD + _assumption_uncertainty(modified)
+    assert band <= 0.2
+    label = "modified" if modified else "original"
+    assert value(drill, f"{label}: first tool-tip mode, beam FE") == pytest.approx(thesis, rel=band)
+    # it is the fundamental, and the tool tip feels it more than any other mode (Fig. 3.57 is the tool-tip FRF)
+    from spindlekit.results import ToolTipModes
+
+    asm = drill_spindle(modified, variant="thesis")
+    tip = ToolTipModes.from_fe(asm.fe(), asm.tool_tip)
+    assert tip.dominant_index == 0 and tip.first_tool_tip_mode() == tip.lowest
+
+
+def test_drill_spindle_solid_is_within_20_percent_of_the_3d_fe_and_softer_than_the_beam(drill):
+    for label, three_d in (("original", 289.0), ("modified", 464.0)):
+        solid = value(drill, f"{label}: first tool-tip mode, 3-D FE")
+        assert solid == pytest.approx(three_d, rel=0.2)
+        # same supports, 3-D elasticity: the solid is the more flexible (the thesis's modified 3-D value is
+        # above its beam value, 464 > 444 Hz: its 3-D model's supports were stiffer than its beam model's)
+        assert solid < value(drill, f"{label}: first tool-tip mode, beam FE")
+
+
+def test_the_modification_gains_less_than_the_thesis_and_nothing_with_the_rings_held(drill):
+    thesis_gain = 444.0 / 301.0
+    gain = drill.row("modification's gain of the fundamental, beam FE").value
+    assert 1.0 + 2 * DRILL_SPREAD < gain < thesis_gain * (1.0 - DRILL_SPREAD)
+    # with every bearing's rings held, as the 3-D model says, one bearing already clamps the tool side
+    held = drill.row("modification's gain with the rings held").value
+    assert abs(held - 1.0) < DRILL_SPREAD
+    assert value(drill, "original: rings held, solid with the rings meshed") > 1.5 * 289.0
 
 
 def test_table_4_1_modal_data_cannot_give_the_measured_limit():
@@ -156,7 +178,21 @@ def test_thesis_variants_keep_the_documented_inputs():
     with pytest.raises(ValueError, match="rings"):
         maxmill(bearings="rings")
     drill = drill_spindle(True, variant="thesis")
-    assert drill["lower_bearing"].ring_geometry().bore == drill["spindle_socket"].outer_diameter
+    layout = drill.layout()
+    nose, top = layout[drill["spindle_socket"].b], layout[drill["spindle_spline"].a]
+    lower, upper = (0.5 * (layout[drill[name].shaft_rear] + layout[drill[name].shaft_front])
+                    for name in ("lower_bearing", "upper_bearing"))
+    assert (nose - lower, lower - upper) == pytest.approx((0.090, 0.090))  # assumed quill bearing; spacing
+    assert layout[drill["drive_sleeve"].shaft] - top == pytest.approx(0.010)
+    assert drill["lower_bearing"].width == pytest.approx(0.016) and drill["lower_bearing"].damping == 0.0
+    # eq. 3.15 for the 6205's balls at 100 N: 1.77236e7 (Nb^2 Db)^(1/3) cos^2(a) / sin^(1/3)(a) Fa^(1/3)
+    alpha = math.radians(15.0)
+    k = 1.77236e7 * (9**2 * 0.007938) ** (1 / 3) * math.cos(alpha) ** 2 / math.sin(alpha) ** (1 / 3) * 100 ** (1 / 3)
+    assert drill["lower_bearing"].stiffness == pytest.approx(k, rel=1e-12)
+    rings = drill_spindle(True, variant="thesis", bearings="rings")
+    assert rings["lower_bearing"].ring_geometry().bore == rings["spindle_body"].outer_diameter
+    with pytest.raises(ValueError, match="rings"):
+        drill_spindle(bearings="rings")
 
 
 def test_the_optimum_of_table_3_10_cannot_raise_the_tool_mode():

@@ -324,10 +324,12 @@ def design_section(ctx: DemoContext) -> None:
              f"{o['average_stable_depth'] * 1e3:.4f} -> {m['average_stable_depth'] * 1e3:.4f} mm")
     thesis = {k: ToolTipModes.from_fe(drill_spindle(k == "modified", variant="thesis").fe())
               for k in ("original", "modified")}
-    s.append(f"    the thesis's case (bearing rings bonded and held as in its 3-D model): lowest mode "
-             f"{thesis['original'].lowest:.1f} -> {thesis['modified'].lowest:.1f} Hz (thesis: 301 -> 444 Hz by beam "
-             f"FE, 289 -> 464 Hz by 3-D FE), the splined top, which the tool tip barely feels; dominant tool-tip "
-             f"mode {thesis['original'].dominant:.1f} -> {thesis['modified'].dominant:.1f} Hz (see docs/validation.rst)")
+    s.append(f"    the thesis's case (eq. 3.15 bearings over their seats, the spline held by the drive sleeve): first "
+             f"tool-tip mode {thesis['original'].first_tool_tip_mode():.1f} -> "
+             f"{thesis['modified'].first_tool_tip_mode():.1f} Hz (thesis: 301 -> 444 Hz by beam FE, 289 -> 464 Hz "
+             f"by 3-D FE), lowest mode {thesis['original'].lowest:.1f} -> {thesis['modified'].lowest:.1f} Hz, "
+             f"dominant tool-tip mode {thesis['original'].dominant:.1f} -> {thesis['modified'].dominant:.1f} Hz "
+             "(see docs/validation.rst)")
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for (label, a), color in zip(designs.items(), ("k", "tab:blue")):
         drill.lobes(a).plot(ax=ax, label=label, color=color)

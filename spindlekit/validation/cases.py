@@ -352,44 +352,66 @@ def optimum_design() -> Case:
 def drill() -> Case:
     """Sec. 3.3.4 and Table 3.11: the drill spindle, original and modified."""
     rows = []
-    thesis_low = {False: (301.0, 289.0), True: (444.0, 464.0)}
-    thesis_tool_side = {False: 1005.0, True: 1003.5}  # the pair present in both columns of Table 3.11
+    thesis_fundamental = {False: (301.0, 289.0), True: (444.0, 464.0)}
+    values: dict[tuple[bool, str], float] = {}
     for modified in (False, True):
         label = "modified" if modified else "original"
         asm = drill_spindle(modified, variant="thesis")
         tip = _tip(asm)
-        solid = solid_modes(asm, 6, rings="solid")[::2]
+        solid = solid_modes(asm, 2)
+        held = drill_spindle(modified, variant="thesis", bearings="rings")
+        tip_held = _tip(held)
+        solid_held = solid_modes(held, 2, rings="solid")
         library = _tip(drill_spindle(modified))
-        beam_fe, three_d = thesis_low[modified]
+        beam_fe, three_d = thesis_fundamental[modified]
+        first = tip.first_tool_tip_mode()
+        values[modified, "beam"], values[modified, "solid"] = first, float(solid[0])
+        values[modified, "held"] = tip_held.first_tool_tip_mode()
         rows += [
-            Row(f"{label}: lowest mode, beam FE", "l. 4822", beam_fe, tip.lowest, "Hz",
-                "the splined top above the bearings; its tool-tip share is "
-                f"{100 * tip.share[0]:.2g} %"),
-            Row(f"{label}: lowest mode, 3-D FE", "Table 3.11 (l. 4858-4870)", three_d, solid[0], "Hz",
-                "the solid of revolution with the bearings' rings bonded and held, as the 3-D model"),
-            Row(f"{label}: dominant tool-tip mode, beam", "Table 3.11", thesis_tool_side[modified], tip.dominant, "Hz",
-                "the tool side below the lower bearing: unchanged by the modification, as the thesis's pair near "
-                "1 kHz is (985/1025 -> 997/1010 Hz)"),
-            Row(f"{label}: dominant tool-tip mode, 3-D", "Table 3.11", thesis_tool_side[modified], solid[1], "Hz",
-                "the solid's tool side: 3-D flexibility of the fits (socket/arbor, chuck/tool) lowers it"),
-            Row(f"{label}: library variant, lowest mode", "l. 4822", beam_fe, library.lowest, "Hz",
-                "ball bearings at one station: the original rocks on its single row's tilt stiffness"),
-            Row(f"{label}: library variant, dominant tool-tip mode", "l. 4822", beam_fe, library.dominant, "Hz", ""),
+            Row(f"{label}: first tool-tip mode, beam FE", "l. 4822, Fig. 3.57", beam_fe, first, "Hz",
+                ("the lowest mode and the dominant one at the tool tip" if tip.dominant_index == 0 and
+                 tip.lowest == first else "above the lowest mode")
+                + ": the spindle bending between the drive sleeve and the quill bearing, the tool side swinging on "
+                f"it; modal stiffness at the tool tip {1.0 / tip.compliance[tip.dominant_index]:.2e} N/m"),
+            Row(f"{label}: first tool-tip mode, 3-D FE", "Table 3.11 (l. 4858-4870)", three_d, float(solid[0]), "Hz",
+                "the solid of revolution of the same spindle on the same bearings: 3-D flexibility at the fits and "
+                "steps lowers it"),
+            Row(f"{label}: rings held (3-D boundary condition read literally), beam", "l. 4837", three_d,
+                tip_held.first_tool_tip_mode(), "Hz",
+                "each bearing's rings bonded over the seat and held: the quill bearing clamps the tool side"),
+            Row(f"{label}: rings held, solid with the rings meshed", "l. 4837", three_d, float(solid_held[0]), "Hz",
+                ""),
+            Row(f"{label}: library variant, first tool-tip mode", "l. 4822", beam_fe, library.first_tool_tip_mode(),
+                "Hz", "ball bearings at one station, the spline free in its sleeve: the original rocks on its single "
+                      "row's tilt stiffness" if not modified else "the tool side on two ball bearings 90 mm apart"),
         ]
+    rows += [
+        Row("modification's gain of the fundamental, beam FE", "l. 4822", 444.0 / 301.0,
+            values[True, "beam"] / values[False, "beam"], "",
+            "a second eq. 3.15 spring 90 mm above the first holds the tool side only so much more firmly"),
+        Row("modification's gain of the fundamental, 3-D FE", "Table 3.11", 464.0 / 289.0,
+            values[True, "solid"] / values[False, "solid"], "", ""),
+        Row("modification's gain with the rings held", "Table 3.11", 464.0 / 289.0,
+            values[True, "held"] / values[False, "held"], "",
+            "a held single bearing already clamps the tool side: the thesis's 3-D model cannot have held it so"),
+    ]
     return Case(
         "Drill spindle: original and modified", "sec. 3.3.4 (l. 4669-4896), Table 3.11",
-        "``drill_spindle(modified, variant='thesis')``: bearings as bonded rings held outside (the 3-D model's boundary "
-        "condition), 174 mm splined top (set from Table 3.11's 289 Hz), other dimensions as the library's "
-        "(see :func:`spindlekit.assemblies.drill_spindle`)", tuple(rows),
-        ("Table 3.11's columns share a pair near 1 kHz (985/1025 and 997/1010 Hz), and their lowest pairs are "
-         "split (289/350, 464/501 Hz), as a splined, non-round shaft would be. The reading that fits: the "
-         "fundamental the thesis reports (301 -> 444 Hz by beam FE, 289 -> 464 Hz by 3-D FE) is the splined top "
-         "swinging above the bearings, raised by the second bearing that shortens it, while the tool side, held "
-         "by the lower bearing's ring, stays near 1 kHz. With the top's length set from the original's 289 Hz, the "
-         "modified spindle's lowest mode follows within a few per cent of both thesis values; the tool tip barely "
-         "feels either. The library variant, with single-row bearings whose tilt the ball set alone resists, "
-         "rocks at 63 Hz instead: a real single deep-groove bearing is that soft in tilt, the thesis's bonded "
-         "rings are not.",))
+        "``drill_spindle(modified, variant='thesis')``: the library's parts, the quill bearing 90 mm above the spindle "
+        "nose, eq. 3.15 bearings over their 16 mm seats, the spline held by the drive sleeve; every dimension assumed, "
+        "none fitted (Fig. 3.52 was lost; see :func:`spindlekit.assemblies.drill_spindle`)", tuple(rows),
+        ("The thesis's fundamental is a tool-tip mode: Fig. 3.57 is the tool-tip FRF, and the tests hammer the tool "
+         "tip. Its beam model's bearings are point springs (eq. 3.15), on one of which a shaft pivots freely, so the "
+         "original spindle of the beam model has a second support: the drive sleeve on the splined top (the 3-D "
+         "model, too, fixes 'the outer races of the bearings', l. 4837). With assumed dimensions and no fitting, "
+         "the first tool-tip mode is within 11 % of the thesis's beam FE for both spindles; the thesis's "
+         "modification gains more (48 % by beam FE, 61 % by 3-D FE) than a second eq. 3.15 bearing 90 mm above "
+         "the first gives here (24 %). The 3-D boundary condition read literally -- every bearing's rings bonded "
+         "to the shaft and held -- clamps the tool side at the quill bearing, so that the second bearing cannot "
+         "raise a mode the tool tip feels: either the thesis's 3-D model did not hold its single bearing's seat "
+         "rigidly, or its 3-D fundamental is not Fig. 3.57's tool-tip mode (the splined top swinging above the "
+         "bearings, which a second bearing does shorten, is the other candidate). Table 3.11's lowest pairs are split (289/350, 464/501 Hz), which a round shaft on round "
+         "bearings cannot do: its 3-D model was not axisymmetric (the spline, the drive's key).",))
 
 
 # -- beam versus solid ----------------------------------------------------------------------------------------------------
@@ -415,9 +437,8 @@ def beam_versus_solid() -> Case:
                   "solid"))
     cases.append(("drill spindle, library variant", drill_spindle(), "springs"))
     cases.append(("drill spindle modified, library variant", drill_spindle(True), "springs"))
-    cases.append(("drill spindle, thesis variant (rings held)", drill_spindle(variant="thesis"), "solid"))
-    cases.append(("drill spindle modified, thesis variant (rings held)", drill_spindle(True, variant="thesis"),
-                  "solid"))
+    cases.append(("drill spindle, thesis variant", drill_spindle(variant="thesis"), "springs"))
+    cases.append(("drill spindle modified, thesis variant", drill_spindle(True, variant="thesis"), "springs"))
     rows = []
     for label, asm, rings in cases:
         beam = beam_modes(asm, 6)[::2]
@@ -463,7 +484,10 @@ def chapter4_lobes() -> Case:
             drill_rows.append(Row(f"drill, sec. 4.5.2 modal data (zeta {zeta:g}), limit at {speed:.0f} rpm",
                                   "l. 7282; tests l. 7060-7270", None, float(d.limit_at(speed)) * 1e3, "mm",
                                   "tests at 0.5 and 1 mm: slight chatter marks at 0.5 mm, chatter beyond 1 mm"))
-    d_drill = lobes(drill_spindle(True, variant="thesis").fe(), slot, drill_speeds, method="zoa")
+    drill_asm = drill_spindle(True, variant="thesis")
+    drill_fe = drill_asm.fe()
+    d_drill = lobes(drill_fe, slot, drill_speeds, method="zoa")
+    drill_stiffness = float(np.real(drill_fe.static_stiffness(drill_asm.tool_tip)))
     rows = (
         Row("Table 4.1 modal data: limit at 2200 rpm, slot, down milling", "Table 4.1 (l. 5228-5240), test l. 5314",
             0.12, float(d41.limit_at(2200.0)) * 1e3, "mm",
@@ -483,7 +507,8 @@ def chapter4_lobes() -> Case:
             None, overhang * 1e3, "mm", "a cantilever's 3EI/L^3 = 2.1e7 N/m; the drill's cutter sticks out 53 mm"),
         *drill_rows,
         Row("drill thesis variant FE (modified): minimum stable depth, slot", "l. 7290", None,
-            d_drill.minimum_depth * 1e3, "mm", "the tool side's 2.6e6 N/m static stiffness, not 2.1e7"),
+            d_drill.minimum_depth * 1e3, "mm",
+            f"the spindle's {drill_stiffness:.1e} N/m static stiffness at the tool tip, not sec. 4.5.2's 2.1e7"),
     )
     return Case(
         "Stability lobes and cutting tests", "secs. 4.1, 4.5 (l. 5225-5330, 7015-7300), Tables 4.1, 4.3",
