@@ -393,7 +393,8 @@ def drill() -> Case:
             values[True, "solid"] / values[False, "solid"], "", ""),
         Row("modification's gain with the rings held", "Table 3.11", 464.0 / 289.0,
             values[True, "held"] / values[False, "held"], "",
-            "a held single bearing already clamps the tool side: the thesis's 3-D model cannot have held it so"),
+            "a held single bearing already clamps the tool side: with its rings held, the 3-D fundamental "
+            "cannot be a tool-tip mode that a second bearing raises by 61 %"),
     ]
     return Case(
         "Drill spindle: original and modified", "sec. 3.3.4 (l. 4669-4896), Table 3.11",
