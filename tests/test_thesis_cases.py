@@ -201,3 +201,17 @@ def test_the_optimum_of_table_3_10_cannot_raise_the_tool_mode():
     row = case.row("optimum over original: tool mode (most compliant at the tool tip)")
     assert row.value < 1.0 < row.thesis
     assert row.value == pytest.approx((8 / 12) * (60 / 55) ** 2, rel=0.1)
+
+
+def test_beam_and_solid_agree_on_each_spindles_first_mode_within_the_thesis_spread():
+    # the thesis's beam FE and 3-D FE of one spindle differ by 0.4 % (2056/2047 Hz) to 4.3 % (444/464 Hz); the
+    # beam model and the solid of revolution of the same assembly must agree as well on the spindles' first mode
+    case = cases.beam_versus_solid()
+    spindles = [r for r in case.rows if r.quantity.startswith(("reference spindle", "drill spindle"))
+                and r.quantity.endswith("mode 1")]
+    assert len(spindles) == 7
+    for row in spindles:
+        assert abs(row.difference) < DRILL_SPREAD, row.quantity
+    # where a holder is fitted over a tool the beam is the stiffer: plane sections do not hold at a fit's mouth
+    pair = case.row("holder and tool, held over the 30 mm taper: mode 1")
+    assert pair.value > pair.thesis * (1.0 + DRILL_SPREAD)
