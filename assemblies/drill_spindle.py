@@ -297,8 +297,7 @@ def drill_spindle(
     397 Hz, lowest: True
     """
     owner = "drill_spindle"
-    if not isinstance(modified, bool):
-        raise ParameterError(f"{owner}: parameter 'modified' must be True or False, got {modified!r}")
+    modified = checks.boolean(owner, "modified", modified)
     if variant not in VARIANTS:
         raise ParameterError(f"{owner}: parameter 'variant' must be one of {VARIANTS}, got {variant!r}")
     thesis = variant == "thesis"

@@ -10,6 +10,8 @@ import sys
 import zipfile
 from pathlib import Path
 
+from spindlekit.errors import ToolchainError, UnsupportedError
+
 #: -ffp-contract=off keeps a * b + c two roundings, as in the native kernel, on targets with FMA.
 COMPILER_OPTIONS = "-std=c99 -O3 -fPIC -ffp-contract=off -fvisibility=hidden"
 
@@ -18,13 +20,14 @@ def platform_folders() -> dict[str, str]:
     """``binaries/`` folder names of this machine for FMI 2.0 and 3.0."""
     machine = platform.machine().lower()
     if not sys.platform.startswith("linux"):
-        raise ValueError(f"fmu.export: building the binary is supported on Linux (gcc); this is {sys.platform}; "
-                         "the sources in the FMU can be built with the target's own tools")
+        raise UnsupportedError(f"fmu.export: building the binary is supported on Linux (gcc); this is "
+                               f"{sys.platform}; the sources in the FMU can be built with the target's own tools")
     if machine in ("x86_64", "amd64"):
         return {"2.0": "linux64", "3.0": "x86_64-linux"}
     if machine in ("aarch64", "arm64"):
         return {"2.0": "linux-aarch64", "3.0": "aarch64-linux"}
-    raise ValueError(f"fmu.export: no FMI platform name for machine '{machine}'")
+    raise UnsupportedError(f"fmu.export: no FMI platform name for machine '{machine}'; the sources in the FMU can "
+                           "be built with the target's own tools")
 
 
 def compiler() -> str:
@@ -32,7 +35,7 @@ def compiler() -> str:
     for candidate in (os.environ.get("CC"), "gcc", "cc"):
         if candidate and shutil.which(candidate):
             return candidate
-    raise ValueError("fmu.export: no C compiler found (install gcc or set CC)")
+    raise ToolchainError("fmu.export: no C compiler found (install gcc or set CC)")
 
 
 def compile_binary(sources: Path, c_files: list[str], output: Path) -> None:
@@ -42,7 +45,7 @@ def compile_binary(sources: Path, c_files: list[str], output: Path) -> None:
                *(str(sources / name) for name in c_files), "-o", str(output), "-lm"]
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:
-        raise ValueError(f"fmu.export: compiling the FMU failed:\n{' '.join(command)}\n{done.stderr}")
+        raise ToolchainError(f"fmu.export: compiling the FMU failed:\n{' '.join(command)}\n{done.stderr}")
 
 
 def pack(folder: Path, path: Path) -> None:

@@ -26,6 +26,8 @@ from typing import Callable
 
 import numpy as np
 
+from spindlekit.errors import NotFoundError
+
 
 def _fmu3_slave():
     from fmpy.fmi3 import FMU3Slave
@@ -51,7 +53,7 @@ def _fmu3_slave():
 def _set(slave, variables: dict, values: dict) -> None:
     for name, value in values.items():
         if name not in variables:
-            raise KeyError(f"fmu: the FMU has no variable {name!r}")
+            raise NotFoundError(f"fmu.instance: parameter 'start_values': the FMU has no variable {name!r}")
         v = variables[name]
         if v.type == "Boolean":
             slave.setBoolean([v.valueReference], [bool(value)])

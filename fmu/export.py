@@ -11,6 +11,7 @@ import uuid
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from spindlekit.errors import ParameterError
 from spindlekit.files import replacing
 from spindlekit.fmu import build, description, documentation, sources
 from spindlekit.fmu.interface import ModelInterface, controller_interface, cutting_interface
@@ -26,15 +27,15 @@ METADATA = "resources/spindlekit.json"
 def _model_identifier(path: Path, given: str | None, owner: str) -> str:
     name = given if given is not None else re.sub(r"\W", "_", path.stem)
     if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name or ""):
-        raise ValueError(f"{owner}: parameter 'model_identifier' must be a C identifier, got {name!r}; "
-                         "name the file accordingly or pass model_identifier")
+        raise ParameterError(f"{owner}: parameter 'model_identifier' must be a C identifier, got {name!r}; "
+                             "name the file accordingly or pass model_identifier")
     return name
 
 
 def _write(face: ModelInterface, path: str | Path, fmi_version: str, model_identifier: str | None, model_name: str,
            text: str, experiment: dict[str, float], owner: str) -> Path:
     if fmi_version not in FMI_VERSIONS:
-        raise ValueError(f"{owner}: parameter 'fmi_version' must be '2.0' or '3.0', got {fmi_version!r}")
+        raise ParameterError(f"{owner}: parameter 'fmi_version' must be '2.0' or '3.0', got {fmi_version!r}")
     path = Path(path)
     identifier = _model_identifier(path, model_identifier, owner)
     folders = build.platform_folders()

@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from spindlekit.errors import UnsupportedError
+from spindlekit.errors import NotFoundError, ParameterError, ParameterTypeError, UnsupportedError
 from spindlekit.results.modal import ModalModel
 from spindlekit.timedomain import simulation as simulate
 
@@ -103,8 +103,8 @@ class ModelInterface:
             variable.start = store[variable.slot]
             start = float(variable.start)
             if (variable.low is not None and start < variable.low) or (variable.high is not None and start > variable.high):
-                raise ValueError(f"fmu.export: the value {variable.start!r} of '{variable.name}' lies outside what the "
-                                 f"FMU accepts, [{variable.low}, {variable.high}]")
+                raise ParameterError(f"fmu.export: the value {variable.start!r} of '{variable.name}' lies outside "
+                                     f"what the FMU accepts, [{variable.low}, {variable.high}]")
         variable.vr = len(self.variables)
         self.variables.append(variable)
         return variable
@@ -113,7 +113,7 @@ class ModelInterface:
         for v in self.variables:
             if v.name == name:
                 return v
-        raise KeyError(name)
+        raise NotFoundError(f"fmu: the model interface has no variable {name!r}")
 
 
 def identifier(text: str) -> str:
@@ -149,14 +149,15 @@ def _steps_and_slices(linear: simulate.LinearStructure, process: "CuttingProcess
 
 def _linear_structure(structure, process: "CuttingProcess", fmax: float) -> tuple[simulate.LinearStructure, str]:
     if structure is None:
-        raise ValueError("fmu.export: parameter 'structure' is None (a rigid tool); an FMU needs a ModalModel, an "
-                         "Assembly or an FE model")
+        raise ParameterTypeError("fmu.export: parameter 'structure' is None (a rigid tool); an FMU needs a "
+                                 "ModalModel, an Assembly or an FE model")
     linear = simulate.time_structure(structure, process, process.speed_rpm, (), fmax)
     if linear.n_dofs == 0:
-        raise ValueError("fmu.export: the structure has no flexible modes")
+        raise ParameterError("fmu.export: parameter 'structure' has no flexible modes")
     kind = "modal" if isinstance(structure, ModalModel) else "reduced"
     if kind == "modal" and np.any(linear.K != np.diag(np.diag(linear.K))):
-        raise ValueError("fmu.export: a modal structure must have a diagonal stiffness matrix")
+        raise ParameterError("fmu.export: parameter 'structure': a modal structure must have a diagonal stiffness "
+                             "matrix")
     return linear, kind
 
 
@@ -167,15 +168,16 @@ def _sensor(linear: simulate.LinearStructure, actuator: str | None) -> tuple[int
         if not names:
             return 0, 1, "the tool tip"
         if len(names) > 1:
-            raise ValueError(f"fmu.export: the structure has several actuators ({', '.join(names)}); name the one the "
-                             "actuator_force inputs drive with 'actuator'")
+            raise ParameterError(f"fmu.export: the structure has several actuators ({', '.join(names)}); name the "
+                                 "one the actuator_force inputs drive with parameter 'actuator'")
         actuator = names[0]
     if actuator not in names:
-        raise ValueError(f"fmu.export: parameter 'actuator' must name an Actuator of the assembly "
-                         f"({', '.join(names) or 'there is none'}), got {actuator!r}")
+        raise ParameterError(f"fmu.export: parameter 'actuator' must name an Actuator of the assembly "
+                             f"({', '.join(names) or 'there is none'}), got {actuator!r}")
     rows = {ch.direction: ch.point for ch in linear.channels if ch.actuator == actuator}
     if not {"x", "y"} <= set(rows):
-        raise ValueError(f"fmu.export: actuator '{actuator}' must act in x and y for the actuator_force inputs")
+        raise ParameterError(f"fmu.export: parameter 'actuator': '{actuator}' must act in x and y for the "
+                             "actuator_force inputs")
     return rows["x"], rows["y"], f"actuator '{actuator}' (its port relative to its housing)"
 
 
@@ -193,8 +195,7 @@ def cutting_interface(structure, process: "CuttingProcess", *, steps_per_revolut
     from spindlekit import checks
 
     owner = "fmu.export"
-    if control not in CONTROL_MODES:
-        raise ValueError(f"{owner}: parameter 'control' must be 'internal' or 'external', got {control!r}")
+    checks.choice(owner, "control", control, CONTROL_MODES)
     entry_revolutions = checks.nonnegative(owner, "entry_revolutions", entry_revolutions)
     chatter_window_periods = checks.integer_at_least(owner, "chatter_window_periods", chatter_window_periods, 1)
     linear, kind = _linear_structure(structure, process, fmax)
@@ -444,7 +445,8 @@ def controller_interface(controller) -> ModelInterface:
     from spindlekit.components import PDController
 
     if not isinstance(controller, PDController):
-        raise ValueError(f"fmu.export_controller: parameter 'controller' must be a PDController, got {controller!r}")
+        raise ParameterTypeError(f"fmu.export_controller: parameter 'controller' must be a PDController, got "
+                                 f"{controller!r}")
     face = ModelInterface()
     for key, name, unit, what in [("DISPLACEMENT", "displacement", "m", "Sensed displacement"),
                                   ("VELOCITY", "velocity", "m/s", "Sensed velocity")]:

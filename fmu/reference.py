@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from spindlekit.errors import NotFoundError, ParameterError
 from spindlekit.timedomain import simulation as simulate
 from spindlekit.timedomain.kernel import step_milling
 
@@ -172,7 +173,8 @@ class NativeRun:
         """Inputs held from the next :meth:`advance` on (names of the FMU inputs)."""
         for name, value in values.items():
             if name not in self.inputs:
-                raise KeyError(f"NativeRun: no input {name!r}")
+                raise NotFoundError(f"NativeRun.set_inputs: no input {name!r}; the inputs are "
+                                    f"{', '.join(self.inputs)}")
             self.inputs[name] = float(value)
 
     def advance(self, step_size: float) -> None:
@@ -213,7 +215,11 @@ class NativeRun:
             self.n, self.feed_offset, held, self.previous_force,
         )
         if done < steps:
-            raise ValueError(f"NativeRun: the simulation diverged at step {self.n + done}")
+            at = self.segment_time + (self.n + done - self.segment_step) * self.dt
+            raise ParameterError(f"NativeRun.advance: the simulation diverged at internal step {self.n + done} "
+                                 f"(t = {at:.6g} s), as the FMU's doStep refuses it: either the cut chatters until "
+                                 "the vibration overflows (reduce 'axial_depth') or the feedback through the bearings "
+                                 "or controllers is too stiff for the step (increase 'steps_per_revolution')")
         self.history.extend(u[1:, :2])
         self.n += steps
         self.history.append(self._tip()[:2])

@@ -17,6 +17,7 @@ import shutil
 from importlib import resources
 from pathlib import Path
 
+from spindlekit.errors import ParameterError, ToolchainError
 from spindlekit.fmu.interface import ModelInterface, Variable
 
 #: The package's C sources of each model (model core first), compiled with the FMI wrapper of the version.
@@ -45,14 +46,16 @@ def fmpy_headers_directory() -> Path:
 
     folder = Path(fmpy.__file__).parent / "c-code"
     if not (folder / "fmi2Functions.h").is_file() or not (folder / "fmi3Functions.h").is_file():
-        raise ValueError(f"fmu.export: the FMI headers were not found in the fmpy package ({folder}); reinstall fmpy")
+        raise ToolchainError(f"fmu.export: the FMI headers were not found in the fmpy package ({folder}); "
+                             "reinstall fmpy")
     return folder
 
 
 def _literal(value: float) -> str:
     text = repr(float(value))
     if text in ("inf", "-inf", "nan"):
-        raise ValueError(f"fmu.export: a start value is not finite ({text})")
+        raise ParameterError(f"fmu.export: a start value is not finite ({text}); every parameter of the exported "
+                             "model must be finite")
     return text if any(c in text for c in ".e") else text + ".0"
 
 

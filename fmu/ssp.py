@@ -26,6 +26,8 @@ import zipfile
 from pathlib import Path
 from typing import Mapping
 
+from spindlekit.errors import ParameterError
+
 SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
 SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 SSV = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
@@ -108,8 +110,10 @@ def write_ssp(path: str | Path, cutting: str | Path, controller: str | Path, *, 
         names = {v.name for v in descriptions[component].modelVariables}
         missing = [n for n in wanted if n not in names]
         if missing:
-            raise ValueError(f"fmu.write_ssp: the {component} FMU has no {', '.join(missing)}; give a cutting FMU of "
-                             "fmu.export and a controller FMU of fmu.export_controller")
+            which = "cutting" if component == "cut" else "controller"
+            raise ParameterError(f"fmu.write_ssp: parameter '{which}': the {component} FMU has no "
+                                 f"{', '.join(missing)}; give a cutting FMU of fmu.export and a controller FMU of "
+                                 "fmu.export_controller")
     ET.register_namespace("ssd", SSD)
     ET.register_namespace("ssc", SSC)
     root = ET.Element(f"{{{SSD}}}SystemStructureDescription", version="1.0", name=name,

@@ -46,7 +46,8 @@ from pathlib import Path
 
 import numpy as np
 
-from spindlekit.errors import ParameterError
+from spindlekit.errors import ParameterError, UnsupportedError
+from spindlekit.files import replacing
 from spindlekit.timedomain import simulation as simulate
 from spindlekit.results.modal import ModalModel
 
@@ -226,7 +227,8 @@ def depth_limit(structure, process, linear: simulate.LinearStructure, fmax: floa
     target = structure if isinstance(structure, ModalModel) else _tool_tip_frf(linear, fmax)
     limit = float(lobes(target, process, [process.speed_rpm], method="zoa").depth_limit[0])
     if not math.isfinite(limit) or limit <= 0.0:
-        raise ValueError("fmu.validate: no finite stability limit at the start speed to place the chatter case")
+        raise UnsupportedError(f"fmu.validate: parameters 'structure', 'process': the cut has no finite stability "
+                               f"limit at its start speed (got {limit!r} m), so the chatter case cannot be placed")
     return limit
 
 
@@ -310,8 +312,9 @@ class _Cutting:
         reference = {k: np.array(v) for k, v in reference.items()}
         steps = np.asarray(result["internal_steps"], dtype=int)
         if not np.array_equal(steps, reference["internal_steps"]):
-            raise ValueError(f"fmu.validate: case '{name}': the FMU's internal step count differs from the native "
-                             "run's at some communication points")
+            raise UnsupportedError(f"fmu.validate: parameter 'path': case '{name}': the FMU's internal step count "
+                                   "differs from the native run's at some communication points (not an FMU of this "
+                                   "version of spindlekit.fmu.export)")
         chatter = None
         if not changes:
             reference.update(self._milling(process, steps, revolutions))
@@ -425,19 +428,21 @@ def _validate_controller(path: Path, report: ValidationReport) -> None:
 
 
 def record_report(path: str | Path, report: ValidationReport) -> None:
-    """Write ``report`` into the FMU as ``documentation/validation.html`` (replacing an earlier one)."""
+    """Write ``report`` into the FMU as ``documentation/validation.html`` (replacing an earlier one).
+
+    The FMU is rewritten under a temporary name and renamed over the original
+    once complete: a failure on the way leaves the original FMU as it was.
+    """
     from spindlekit.fmu.documentation import validation_page
 
     path = Path(path)
     entry = "documentation/validation.html"
     with zipfile.ZipFile(path) as archive:
         kept = [(info, archive.read(info)) for info in archive.infolist() if info.filename != entry]
-    partial = path.with_name(path.name + ".partial")
-    with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as archive:
+    with replacing(path) as temporary, zipfile.ZipFile(temporary, "w", zipfile.ZIP_DEFLATED) as archive:
         for info, data in kept:
             archive.writestr(info, data)
         archive.writestr(entry, validation_page(report.summary(), report.passed))
-    partial.replace(path)
 
 
 def validate(path: str | Path, structure=None, process=None, *, revolutions: float = 60.0,

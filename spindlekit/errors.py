@@ -17,6 +17,8 @@ derives from the built-in exception that callers already catch
 ``NotFoundError``          a name (component, port, connection) that does not exist
 ``IndeterminateError``     the data cannot tell the answer asked for (a stability limit at
                            speeds whose lobes lie outside a measured FRF's band)
+``ToolchainError``         a tool outside Python that an operation needs (a C compiler, the
+                           FMI headers) is missing or failed
 =========================  ==========================================================
 """
 
@@ -60,6 +62,10 @@ class NotFoundError(SpindlekitError, KeyError):
 
 class IndeterminateError(SpindlekitError, ValueError):
     """The answer asked for cannot be told from the data (a lobe may lie outside the frequency band analysed)."""
+
+
+class ToolchainError(SpindlekitError, RuntimeError):
+    """A tool outside Python is missing or failed: no C compiler, no FMI headers, a compilation error."""
 
 
 class SpindlekitWarning(UserWarning):

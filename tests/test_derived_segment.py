@@ -90,6 +90,6 @@ def test_parameters_copies_and_bad_input(timoshenko):
         DerivedSegment("s", LENGTH, symbolic.timoshenko(), values, OUTER)
     with pytest.raises(ParameterError, match="inner_diameter"):
         DerivedSegment("s", LENGTH, timoshenko, values, OUTER, OUTER)
-    with pytest.raises(ParameterError, match="argument EI must be finite"):
+    with pytest.raises(ParameterError, match="argument 'EI' must be finite"):
         DerivedSegment("s", LENGTH, timoshenko, {**values, "EI": lambda lengths: np.nan * lengths}, OUTER
                        ).element_matrices(np.array([0.1]))

@@ -34,13 +34,15 @@ def _values(text: str) -> tuple[str, list[float]]:
     try:
         if values.count(":") == 2:
             start, stop, count = values.split(":")
-            if int(count) < 1:
-                raise ValueError
-            return name, list(np.linspace(float(start), float(stop), int(count)))
-        return name, [float(v) for v in values.split(",")]
+            numbers = list(np.linspace(float(start), float(stop), int(count))) if int(count) >= 1 else []
+        else:
+            numbers = [float(v) for v in values.split(",")]
     except ValueError:
+        numbers = []
+    if not numbers:
         raise ParameterError(f"design sweep: parameter {text!r} must be name=v1,v2,... (numbers) or "
-                             "name=start:stop:count (count >= 1)") from None
+                             "name=start:stop:count (count >= 1)")
+    return name, numbers
 
 
 def _figure(out: Outputs, path: str | None, ax) -> None:

@@ -6,6 +6,9 @@ from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
+from spindlekit import checks
+from spindlekit.errors import UnsupportedError
+
 if TYPE_CHECKING:  # pragma: no cover
     from spindlekit.fe.model import Campbell, FEModel
     from spindlekit.results.frf import FRF
@@ -20,8 +23,12 @@ def _axes(ax, n: int = 1, figsize=(7, 4.5)):
     return list(axes[:, 0]) if n > 1 else axes[0, 0]
 
 
+#: The kinds of FRF figure :func:`plot_frf` draws.
+FRF_KINDS = ("magnitude", "real-imag", "bode", "nyquist")
+
 def plot_frf(frf: "FRF", kind: str = "magnitude", ax=None, **style):
     """Plot one FRF pair: ``magnitude`` (log), ``real-imag``, ``bode`` or ``nyquist``."""
+    checks.choice("FRF.plot", "kind", kind, FRF_KINDS)
     h = frf if frf.is_pair else frf.pair(0, 0)
     label = style.pop("label", h.label or f"{h.output} / {h.input}")
     if kind == "magnitude":
@@ -51,21 +58,20 @@ def plot_frf(frf: "FRF", kind: str = "magnitude", ax=None, **style):
         for a in axes:
             a.grid(True, alpha=0.3)
         return axes
-    if kind == "nyquist":
-        ax = _axes(ax, 1, (5, 5))
-        ax.plot(h.values.real, h.values.imag, label=label, **style)
-        ax.set_xlabel(f"Re H ({h.units})")
-        ax.set_ylabel(f"Im H ({h.units})")
-        ax.set_aspect("equal", adjustable="datalim")
-        ax.grid(True, alpha=0.3)
-        return ax
-    raise ValueError(f"unknown FRF plot kind {kind!r}; use 'magnitude', 'real-imag', 'bode' or 'nyquist'")
+    ax = _axes(ax, 1, (5, 5))  # nyquist
+    ax.plot(h.values.real, h.values.imag, label=label, **style)
+    ax.set_xlabel(f"Re H ({h.units})")
+    ax.set_ylabel(f"Im H ({h.units})")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+    return ax
 
 
 def plot_mode_shapes(fe: "FEModel", n: int = 6, ax=None):
     """Deflected shapes (x-z plane translations) of the ``n`` lowest modes along the axis."""
     if fe.mesh is None:
-        raise ValueError("mode shapes need a model built from an assembly (with a mesh)")
+        raise UnsupportedError("plot_mode_shapes: parameter 'fe' has no mesh; mode shapes need a model built from an "
+                               "assembly")
     modes = fe.modes(n)
     ax = _axes(ax, 1, (8, 4.5))
     z = fe.mesh.node_z

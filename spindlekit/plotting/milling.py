@@ -6,6 +6,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from spindlekit import checks
+from spindlekit.errors import UnsupportedError
+
 if TYPE_CHECKING:  # pragma: no cover
     from spindlekit.timedomain.simulation import MillingResult
 
@@ -19,13 +22,13 @@ def plot_milling(result: "MillingResult", kind: str = "time", ax=None, revolutio
     """
     import matplotlib.pyplot as plt
 
-    if kind not in KINDS:
-        raise ValueError(f"MillingResult.plot: parameter 'kind' must be one of {KINDS}, got {kind!r}")
+    checks.choice("MillingResult.plot", "kind", kind, KINDS)
     a = result.assessment
     verdict = "not classified" if a is None else (f"chatter at {a.chatter_frequency:.0f} Hz" if a.chatter else "stable")
     title = f"{result.speed_rpm:g} rpm, b = {result.axial_depth * 1e3:.3g} mm: {verdict}"
     if a is None and kind != "time":
-        raise ValueError("MillingResult.plot: the record is too short for a spectrum or Poincare section")
+        raise UnsupportedError(f"MillingResult.plot: parameter 'kind' = {kind!r}: the record is too short for a "
+                               "spectrum or Poincare section (simulate more revolutions)")
     if kind == "time":
         if ax is None:
             _, ax = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)

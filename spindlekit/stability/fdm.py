@@ -26,6 +26,7 @@ import math
 import numba as nb
 import numpy as np
 
+from spindlekit.errors import ParameterError
 from spindlekit.stability.discretization import PeriodicModel, expm, matmul, propagate, solve
 
 
@@ -36,7 +37,8 @@ def delay_table(model: PeriodicModel) -> tuple[np.ndarray, np.ndarray, np.ndarra
         m = int(math.floor(group.steps + 1e-9))
         delta = max(group.steps - m, 0.0)
         if m < 1:
-            raise ValueError("lobes: a regenerative delay is shorter than one time step; increase 'steps'")
+            raise ParameterError("lobes (method 'fdm'): a regenerative delay is shorter than one time step; "
+                                 "increase parameter 'steps'")
         # q(t_i - tau) = (1 - delta) q_{i-m} + delta q_{i-m-1}; q(t_{i+1} - tau) = (1 - delta) q_{i+1-m} + delta q_{i-m}
         for offset, start, end in ((m - 1, 0.0, 1.0 - delta), (m, 1.0 - delta, delta), (m + 1, delta, 0.0)):
             if start > 1e-12 or end > 1e-12:

@@ -14,6 +14,9 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from spindlekit.errors import ParameterError
+from spindlekit.files import atomic_open
+
 #: matrix name -> key the FE builder uses
 BUILDER_KEYS = {"stiffness": "K", "mass": "M", "gyroscopic": "G", "geometric": "KG"}
 
@@ -58,7 +61,8 @@ class NumericElement:
     def write(self, path: str | Path) -> Path:
         """Write the module text to ``path`` (to commit it with a model); return the path."""
         path = Path(path)
-        path.write_text(self.source)
+        with atomic_open(path) as handle:
+            handle.write(self.source)
         return path
 
     def __call__(self, **values: Any) -> dict[str, np.ndarray]:
@@ -66,13 +70,14 @@ class NumericElement:
         missing = [a for a in self.arguments if a not in values]
         unknown = sorted(set(values) - set(self.arguments))
         if missing or unknown:
-            raise ValueError(f"element '{self.name}': arguments are {', '.join(self.arguments)}"
-                             + (f"; missing {', '.join(missing)}" if missing else "")
-                             + (f"; unknown {', '.join(unknown)}" if unknown else ""))
+            raise ParameterError(f"NumericElement '{self.name}': the arguments are {', '.join(self.arguments)}"
+                                 + (f"; missing {', '.join(missing)}" if missing else "")
+                                 + (f"; unknown {', '.join(unknown)}" if unknown else ""))
         args = [np.asarray(values[a], dtype=float) for a in self.arguments]
         for name, value in zip(self.arguments, args):
             if not np.all(np.isfinite(value)):
-                raise ValueError(f"element '{self.name}': argument {name} must be finite, got {values[name]!r}")
+                raise ParameterError(f"NumericElement '{self.name}': argument '{name}' must be finite, "
+                                     f"got {values[name]!r}")
         return {m: self._functions[m](*args) for m in self.matrices}
 
     def builder_matrices(self, values: Mapping[str, Any]) -> dict[str, np.ndarray]:

@@ -22,6 +22,7 @@ import sympy as sp
 from sympy.core.function import AppliedUndef
 from sympy.polys.polyerrors import CoercionFailed, PolynomialError
 
+from spindlekit.errors import ParameterError
 from spindlekit.symbolic import cache as disk_cache
 from spindlekit.symbolic.matrices import Derivation, ElementMatrices, Limit
 from spindlekit.symbolic.symbols import DESCRIPTIONS, L, t, z
@@ -125,13 +126,13 @@ def from_energy(
     """
     dofs = tuple(dofs)
     if len(set(dofs)) != len(dofs) or not all(isinstance(d, str) and d for d in dofs):
-        raise ValueError(f"from_energy '{name}': dofs must be distinct non-empty names, got {dofs!r}")
+        raise ParameterError(f"from_energy '{name}': parameter 'dofs' must be distinct non-empty names, got {dofs!r}")
     rows: dict[str, tuple[sp.Expr, ...]] = {}
     for field_name, row in shape_functions.items():
         row = tuple(sp.sympify(e) for e in row)
         if len(row) != len(dofs):
-            raise ValueError(f"from_energy '{name}': field {field_name!r} has {len(row)} shape functions for "
-                             f"{len(dofs)} DOFs")
+            raise ParameterError(f"from_energy '{name}': parameter 'shape_functions': field {field_name!r} has "
+                                 f"{len(row)} shape functions for {len(dofs)} DOFs")
         rows[field_name] = row
     strain_energy, kinetic_energy = sp.sympify(strain_energy), sp.sympify(kinetic_energy)
     derivation = Derivation(rows, strain_energy, kinetic_energy, z, t, L, spin, axial_force,
@@ -163,7 +164,7 @@ def _derive(name: str, dofs: tuple[str, ...], derivation: Derivation, described:
     kinetic = _quadratic_terms(name, "kinetic energy", derivation.kinetic_energy.xreplace(replacements),
                                placeholders)
     if any(a[2] or b[2] for a, b, _ in strain):
-        raise ValueError(f"from_energy '{name}': the strain energy must not depend on velocities")
+        raise ParameterError(f"from_energy '{name}': parameter 'strain_energy' must not depend on velocities")
 
     integrator = _Integrator(rows)
     # kinetic terms in displacements only (spin softening) act as a negative stiffness
@@ -192,14 +193,16 @@ def _derive(name: str, dofs: tuple[str, ...], derivation: Derivation, described:
 
 def _require_linear(name: str, what: str, entries: dict, symbol: sp.Symbol | None) -> None:
     """The entries are linear in ``symbol``, or absent from it where no symbol is given."""
+    parameter = "kinetic_energy" if what == "gyroscopic coupling" else "strain_energy"
     for slot in entries.values():
         for monomial in slot:
             degree = sp.degree(monomial, symbol) if symbol is not None else 0
             if degree > 1:
-                raise ValueError(f"from_energy '{name}': the {what} is not linear in {symbol}")
+                raise ParameterError(f"from_energy '{name}': parameter '{parameter}': the {what} is not linear in "
+                                     f"{symbol}")
             if symbol is not None and what == "gyroscopic coupling" and degree == 0:
-                raise ValueError(f"from_energy '{name}': a kinetic term couples a velocity and a displacement "
-                                 f"without the spin {symbol}")
+                raise ParameterError(f"from_energy '{name}': parameter 'kinetic_energy': a term couples a velocity "
+                                     f"and a displacement without the spin {symbol}")
 
 
 def _field_atoms(name: str, derivation: Derivation) -> dict[tuple[str, int, int], sp.Expr]:
@@ -210,14 +213,15 @@ def _field_atoms(name: str, derivation: Derivation) -> dict[tuple[str, int, int]
         for applied in density.atoms(AppliedUndef):
             label = applied.func.__name__
             if known.get(label) != applied:
-                raise ValueError(f"from_energy '{name}': {applied} is not one of the fields "
-                                 f"{', '.join(f'{k}(z, t)' for k in known) or '(none)'}")
+                fields = ", ".join(f"{k}(z, t)" for k in known) or "(none)"
+                raise ParameterError(f"from_energy '{name}': parameters 'strain_energy', 'kinetic_energy': "
+                                     f"{applied} is not one of the fields {fields}")
             atoms[(label, 0, 0)] = applied
         for derivative in density.atoms(sp.Derivative):
             orders = dict(derivative.variable_count)
             if set(orders) - {z, t} or orders.get(t, 0) > 1:
-                raise ValueError(f"from_energy '{name}': {derivative} is not a z derivative or a first time "
-                                 "derivative of a field")
+                raise ParameterError(f"from_energy '{name}': parameters 'strain_energy', 'kinetic_energy': "
+                                     f"{derivative} is not a z derivative or a first time derivative of a field")
             atoms[(derivative.expr.func.__name__, int(orders.get(z, 0)), int(orders.get(t, 0)))] = derivative
     return atoms
 
@@ -235,15 +239,16 @@ def _quadratic_terms(name: str, what: str, density: sp.Expr, placeholders: Mappi
     try:
         poly = sp.Poly(sp.expand(density), *symbols)
     except PolynomialError as error:
-        raise ValueError(f"from_energy '{name}': the {what} is not a polynomial in the fields ({error})") from None
+        raise ParameterError(f"from_energy '{name}': parameter '{what.replace(' ', '_')}' is not a polynomial in the "
+                             f"fields ({error})") from None
     terms = []
     for powers, coefficient in poly.terms():
         degree = sum(powers)
         if degree == 0:
             continue  # a constant (1/2 rhoJ Omega^2 of the spin) has no DOFs
         if degree != 2:
-            raise ValueError(f"from_energy '{name}': the {what} has a term of degree {degree} in the fields; "
-                             "a linear element needs a quadratic energy")
+            raise ParameterError(f"from_energy '{name}': parameter '{what.replace(' ', '_')}' has a term of degree "
+                                 f"{degree} in the fields; a linear element needs a quadratic energy")
         used = [symbols[k] for k, power in enumerate(powers) for _ in range(power)]
         a, b = by_symbol[used[0]], by_symbol[used[1]]
         if a == b:

@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING, Mapping, Sequence
 
 import sympy as sp
 
+from spindlekit.errors import NotFoundError
 if TYPE_CHECKING:  # pragma: no cover
     from spindlekit.symbolic.compiled import NumericElement
 
@@ -113,10 +114,11 @@ class ElementMatrices:
         return {name: m for name in MATRIX_NAMES if (m := getattr(self, name)) is not None}
 
     def matrix(self, name: str) -> sp.Matrix:
-        """One matrix by name; a :class:`KeyError` lists the names the element has."""
+        """One matrix by name; a :class:`~spindlekit.errors.NotFoundError` (a ``KeyError``) lists the names it has."""
         found = self.matrices.get(name)
         if found is None:
-            raise KeyError(f"element '{self.name}' has no {name!r} matrix; it has {sorted(self.matrices)}")
+            raise NotFoundError(f"ElementMatrices '{self.name}': parameter 'name': the element has no {name!r} "
+                                f"matrix; it has {sorted(self.matrices)}")
         return found
 
     def subs(self, substitutions: Mapping[sp.Symbol, sp.Expr], name: str | None = None) -> "ElementMatrices":

@@ -37,6 +37,7 @@ import numpy as np
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
+from spindlekit.errors import NotFoundError
 from spindlekit.symbolic.matrices import MATRIX_NAMES, ElementMatrices
 from spindlekit.symbolic.published import REFERENCES
 from spindlekit.symbolic.symbols import Phi
@@ -103,7 +104,8 @@ class CheckReport:
         for r in self.results:
             if r.name == name:
                 return r
-        raise KeyError(f"no check named {name!r} for '{self.element}'")
+        raise NotFoundError(f"CheckReport of '{self.element}': no check named {name!r}; the checks are "
+                            f"{', '.join(r.name for r in self.results)}")
 
 
 def check(element: ElementMatrices, compare_with: Mapping[str, sp.Matrix] | None = None,
