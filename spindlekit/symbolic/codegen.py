@@ -20,6 +20,7 @@ from typing import Callable, Sequence
 import sympy as sp
 
 from spindlekit.errors import ParameterError
+from spindlekit.files import atomic_open
 from spindlekit.symbolic import elements
 from spindlekit.symbolic.matrices import ElementMatrices
 from spindlekit.symbolic.compiled import NumericElement
@@ -161,7 +162,8 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--output", type=Path, default=Path(__file__).with_name("generated.py"))
     args = parser.parse_args(argv)
-    args.output.write_text(generate())
+    with atomic_open(args.output) as handle:
+        handle.write(generate())
 
 
 if __name__ == "__main__":
