@@ -10,8 +10,11 @@ import pytest
 from spindlekit.timedomain import simulation as simulate
 from spindlekit.assemblies import maxmill
 from spindlekit.components import Absorber, Bearing, PDController
+from spindlekit import Assembly
+from spindlekit.components import STEEL, BeamSegment, Clamp
 from spindlekit.design import (ClosedLoop, DesignMetrics, Site, absorber_stiffness, attach_absorber, attach_actuator,
-                               couple, tune_absorber, tune_pd, with_sites)
+                               closed_loop_lines, couple, tune_absorber, tune_pd, with_sites)
+from spindlekit.stability import lobes
 from spindlekit.design.metrics import thesis_slot
 from spindlekit.design.sites import sites_along
 
@@ -149,3 +152,40 @@ def test_pd_lobes_predict_the_time_domain_verdicts():
     options = dict(speed_rpm=speed, axial_depth=depth, revolutions=80)
     assert simulate.milling(maxmill(), metrics.process, **options).chatter
     assert not simulate.milling(controlled, metrics.process, **options).chatter
+
+
+def clamped_tool() -> Assembly:
+    """A 0.1 m, 12 mm steel tool clamped at one end, lightly damped (loss factor 0.002)."""
+    asm = Assembly("tool")
+    tool = asm.add(BeamSegment("tool", 0.1, 0.012, material=STEEL.replace(loss_factor=0.002), elements=10))
+    asm.connect(asm.add(Clamp("collet")).a, tool.a)
+    asm.tool_tip = tool.b
+    return asm
+
+
+def test_closed_loop_lobes_on_their_lines_are_certified_and_equal_the_passive_equivalent():
+    # the open loop's design lines left the lobes of this tool unknown at some speeds (a lobe below the band's
+    # lower edge could not be excluded); the closed loop's lines certify every speed of the metrics, for any gains
+    metrics = DesignMetrics(lines=200)
+    kp, kd = 1e5, 100.0
+    controlled = attach_actuator(clamped_tool(), "tool.b", PDController(kp, kd))
+    lines = closed_loop_lines(controlled, metrics, (0.0, kp))
+    diagram = metrics.lobes(None, structure=ClosedLoop(controlled, lines).frf())
+    assert not np.any(diagram.unknown)
+    # second method: the FE model of the tool with the PD law as a grounded spring and damper, whose lobes the
+    # stability methods lay out and certify on their own (an FE model can be evaluated at any line)
+    passive = clamped_tool()
+    passive.connect(passive.add(Bearing("pd_equivalent", kp, kd)).shaft, passive.port("tool.b"))
+    reference = lobes(passive.fe(), metrics.process, metrics.speeds_rpm, method=metrics.method)
+    assert not np.any(reference.unknown)
+    assert diagram.minimum_depth == pytest.approx(reference.minimum_depth, rel=5e-4)
+    assert diagram.average_stable_depth() == pytest.approx(reference.average_stable_depth(), rel=5e-4)
+
+
+def test_tune_pd_on_a_simple_clamped_tool_with_the_default_lines():
+    design = tune_pd(clamped_tool(), "tool.b", objective="peak_compliance", metrics=DesignMetrics(lines=200),
+                     proportional_bounds=(0.0, 1e5), derivative_bounds=(0.0, 100.0), popsize=6, maxiter=30, seed=0)
+    # the peak of a collocated PD loop falls monotonically with both gains: the optimum lies at the bounds' corner
+    assert design.proportional > 0.99e5 and design.derivative > 99.0
+    assert design.after["minimum_stable_depth"] > 100 * design.before["minimum_stable_depth"]
+    assert not np.any(design.lobes_before.unknown) and not np.any(design.lobes_after.unknown)

@@ -14,7 +14,9 @@
 """
 
 from spindlekit.design.absorber import AbsorberDesign, attach_absorber, tune_absorber
-from spindlekit.design.active import ClosedLoop, PDDesign, attach_actuator, closed_loop_frf, tune_pd
+from spindlekit.design.active import (
+    ClosedLoop, PDDesign, attach_actuator, closed_loop_frf, closed_loop_lines, tune_pd,
+)
 from spindlekit.design.coupling import absorber_stiffness, couple
 from spindlekit.design.doe import AnovaTable, ResponseTable, TaguchiDesign, TaguchiStudy, anova, run_taguchi, sn_response, taguchi_l27
 from spindlekit.design.metrics import METRICS, DesignMetrics, thesis_slot
@@ -42,6 +44,7 @@ __all__ = [
     "attach_absorber",
     "attach_actuator",
     "closed_loop_frf",
+    "closed_loop_lines",
     "couple",
     "evaluate_all",
     "evaluate_points",
