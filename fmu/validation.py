@@ -48,6 +48,7 @@ import numpy as np
 
 from spindlekit.errors import ParameterError, UnsupportedError
 from spindlekit.files import replacing
+from spindlekit.progress import ProgressArgument, reporting
 from spindlekit.timedomain import simulation as simulate
 from spindlekit.results.modal import ModalModel
 
@@ -344,8 +345,7 @@ class _Cutting:
 def _validate_cutting(path: Path, structure, process, revolutions: float, report: ValidationReport,
                       progress) -> None:
     def done() -> None:
-        if progress is not None:
-            progress(len(report.cases), 4)
+        progress(len(report.cases), 4)
 
     case = _Cutting(path, structure, process)
     revolutions = max(revolutions, 2.5 * case.values["entry_revolutions"])
@@ -446,7 +446,8 @@ def record_report(path: str | Path, report: ValidationReport) -> None:
 
 
 def validate(path: str | Path, structure=None, process=None, *, revolutions: float = 60.0,
-             tolerance: float = TOLERANCE, record: bool = False, progress=None) -> ValidationReport:
+             tolerance: float = TOLERANCE, record: bool = False, progress: ProgressArgument = None
+             ) -> ValidationReport:
     """Validate an FMU exported by :func:`spindlekit.fmu.export` (or :func:`~spindlekit.fmu.export_controller`).
 
     Parameters
@@ -464,8 +465,9 @@ def validate(path: str | Path, structure=None, process=None, *, revolutions: flo
         Also write the report into the FMU (``documentation/validation.html``),
         for whoever receives the file.
     progress
-        Called as ``progress(done, total)`` after each simulated case of a
-        cutting FMU (the command line draws a bar with it).
+        ``True`` for a progress bar, or a callable called as
+        ``progress(done, total)`` after each simulated case of a cutting FMU
+        (:mod:`spindlekit.progress`).
 
     Returns
     -------
@@ -491,7 +493,8 @@ def validate(path: str | Path, structure=None, process=None, *, revolutions: flo
         if meta["model"] == "controller":
             _validate_controller(path, report)
         else:
-            _validate_cutting(path, structure, process, revolutions, report, progress)
+            with reporting("fmu.validate", progress, "validation cases") as report_progress:
+                _validate_cutting(path, structure, process, revolutions, report, report_progress)
     if record:
         record_report(path, report)
     return report

@@ -120,9 +120,10 @@ def cmd_absorber(args: argparse.Namespace) -> int:
 
     out = Outputs(plot_frf=args.plot_frf, plot_lobes=args.plot_lobes)
     start = time.perf_counter()
-    design = tune_absorber(_assembly(args.assembly), args.mass, along=args.along.split(","), pitch=args.pitch,
-                           objective=args.objective, metrics=_metrics(args.assembly), popsize=args.popsize,
-                           maxiter=args.maxiter, seed=args.seed)
+    with ProgressBar("generations") as bar:
+        design = tune_absorber(_assembly(args.assembly), args.mass, along=args.along.split(","), pitch=args.pitch,
+                               objective=args.objective, metrics=_metrics(args.assembly), popsize=args.popsize,
+                               maxiter=args.maxiter, seed=args.seed, progress=bar)
     print(design.summary())
     print(f"in {time.perf_counter() - start:.1f} s")
     with out:
@@ -141,9 +142,11 @@ def cmd_pd(args: argparse.Namespace) -> int:
 
     out = Outputs(plot_frf=args.plot_frf, plot_lobes=args.plot_lobes)
     start = time.perf_counter()
-    design = tune_pd(_assembly(args.assembly), args.site, objective=args.objective, metrics=_metrics(args.assembly),
-                     proportional_bounds=(0.0, args.max_kp), derivative_bounds=(0.0, args.max_kd),
-                     derivative_cutoff_hz=args.cutoff, popsize=args.popsize, maxiter=args.maxiter, seed=args.seed)
+    with ProgressBar("generations") as bar:
+        design = tune_pd(_assembly(args.assembly), args.site, objective=args.objective,
+                         metrics=_metrics(args.assembly), proportional_bounds=(0.0, args.max_kp),
+                         derivative_bounds=(0.0, args.max_kd), derivative_cutoff_hz=args.cutoff,
+                         popsize=args.popsize, maxiter=args.maxiter, seed=args.seed, progress=bar)
     print(design.summary())
     print(f"in {time.perf_counter() - start:.1f} s")
     with out:

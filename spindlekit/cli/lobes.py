@@ -8,6 +8,7 @@ import numpy as np
 
 from spindlekit.cli.arguments import count_of_points, finite_float, nonnegative_float, positive_float, positive_int, progress
 from spindlekit.cli.outputs import Outputs
+from spindlekit.cli.progress import ProgressBar
 from spindlekit.errors import IndeterminateError, ParameterError
 from spindlekit.process.reference import THESIS_KR, THESIS_KT
 
@@ -41,7 +42,8 @@ def cmd_lobes(args: argparse.Namespace) -> int:
     options = dict(symmetric=True) if args.symmetric else {}
     if args.method in ("sd", "fdm"):
         options.update(steps=args.steps, depth_max=args.depth_max)
-    diagram = lobes(structure, process, speeds, method=args.method, **options)
+    with ProgressBar(f"{args.method} lobes") as bar:
+        diagram = lobes(structure, process, speeds, method=args.method, progress=bar, **options)
     print(f"{args.method}: {tool!r}, Kt {args.kt:.4g} N/m^2, Kr {args.kr:.4g} N/m^2, a/D {args.immersion:g} {args.milling}")
     for note in diagram.notes:
         print(f"note: {note}")

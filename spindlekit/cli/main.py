@@ -107,7 +107,10 @@ def cmd_campbell(args: argparse.Namespace) -> int:
     out = Outputs(plot=args.plot)
     asm = _assembly(args.assembly)
     speeds = np.linspace(0.0, args.max_speed, args.points)
-    campbell = asm.fe().campbell(speeds, n_modes=args.n)
+    from spindlekit.cli.progress import ProgressBar
+
+    with ProgressBar("Campbell speeds") as bar:
+        campbell = asm.fe().campbell(speeds, n_modes=args.n, progress=bar)
     print("speed rpm  " + "  ".join(f"mode {k + 1:d}" for k in range(args.n)))
     for s, row in zip(speeds, campbell.frequencies):
         print(f"{s:9.0f}  " + "  ".join(f"{f:6.0f}" for f in row))

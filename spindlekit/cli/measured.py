@@ -10,6 +10,7 @@ import numpy as np
 
 from spindlekit.cli.arguments import nonnegative_float, positive_float, positive_int
 from spindlekit.cli.outputs import Outputs
+from spindlekit.cli.progress import ProgressBar
 
 from spindlekit.errors import ParameterError
 
@@ -71,10 +72,11 @@ def cmd_fit(args: argparse.Namespace) -> int:
     frf = read_frf(args.frf, units=args.units)
     freq_range = None if args.fmin is None and args.fmax is None else (
         args.fmin or frf.freqs[frf.freqs > 0][0], args.fmax or frf.freqs[-1])
-    result = identify.fit(
-        frf, args.modes, method=args.method, freq_range=freq_range, max_order=args.max_order,
-        weighting=args.weighting, lower_residual=not args.no_residuals, upper_residual=not args.no_residuals,
-        refine=not args.no_refine, exponential_decay=args.exponential_decay)
+    with ProgressBar("modal fit") as bar:
+        result = identify.fit(
+            frf, args.modes, method=args.method, freq_range=freq_range, max_order=args.max_order,
+            weighting=args.weighting, lower_residual=not args.no_residuals, upper_residual=not args.no_residuals,
+            refine=not args.no_refine, exponential_decay=args.exponential_decay, progress=bar)
     print(result.summary())
     print(f"normalised error per FRF: {np.array2string(result.normalised_error.ravel(), precision=4)}; "
           f"FRAC: {np.array2string(result.frac.ravel(), precision=5)}")

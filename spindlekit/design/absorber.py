@@ -37,6 +37,7 @@ from spindlekit.model.assembly import Assembly
 from spindlekit.components import Absorber
 from spindlekit.results.frf import FRF
 from spindlekit.model.ports import Port
+from spindlekit.progress import ProgressArgument, reporting
 
 from spindlekit.design.coupling import absorber_stiffness, couple
 from spindlekit.design.metrics import DesignMetrics
@@ -221,6 +222,7 @@ def tune_absorber(
     polish: bool = True,
     lobes: bool = True,
     name: str = "absorber",
+    progress: ProgressArgument = None,
 ) -> AbsorberDesign:
     """Optimise an absorber of given mass: its site, stiffness and damping.
 
@@ -253,6 +255,9 @@ def tune_absorber(
         Whether to compute the lobes before and after (always, for a stability objective).
     name
         Name of the absorber component in the returned assembly.
+    progress
+        ``True`` for a progress bar, or a callable called as
+        ``progress(generation, maxiter)`` after each generation (:mod:`spindlekit.progress`).
     """
     owner = "tune_absorber"
     mass = checks.positive(owner, "mass", mass)
@@ -289,9 +294,11 @@ def tune_absorber(
 
     def callback(intermediate_result) -> None:  # scipy passes the result by this name
         history.append(sign * float(intermediate_result.fun))
+        report(len(history), maxiter)
 
-    result = differential_evolution(cost, bounds, popsize=popsize, maxiter=maxiter, tol=tol, seed=seed,
-                                    polish=polish, integrality=np.array(integrality), callback=callback)
+    with reporting("tune_absorber", progress, "generations") as report:
+        result = differential_evolution(cost, bounds, popsize=popsize, maxiter=maxiter, tol=tol, seed=seed,
+                                        polish=polish, integrality=np.array(integrality), callback=callback)
     site_index, k, c = absorber(result.x)
     site = candidates[site_index]
     fitted = attach_absorber(assembly, site, mass, k, c, name=name)

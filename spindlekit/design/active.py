@@ -63,6 +63,7 @@ from spindlekit.model.assembly import Assembly
 from spindlekit.components import Actuator, Controller, PDController
 from spindlekit.results.frf import FRF
 from spindlekit.model.ports import Port
+from spindlekit.progress import ProgressArgument, reporting
 
 from spindlekit.design.coupling import couple
 from spindlekit.design.metrics import DesignMetrics
@@ -468,6 +469,7 @@ def tune_pd(
     seed: int | None = None,
     polish: bool = False,
     name: str = "actuator",
+    progress: ProgressArgument = None,
 ) -> PDDesign:
     """Select PD gains for an actuator at ``site`` (acting in x and y against ground).
 
@@ -514,6 +516,10 @@ def tune_pd(
         Of :func:`scipy.optimize.differential_evolution`.
     name
         Name of the actuator in the returned assembly.
+    progress
+        ``True`` for a progress bar, or a callable called as
+        ``progress(generation, maxiter)`` after each generation (a search that
+        converges early ends below ``maxiter``; :mod:`spindlekit.progress`).
     """
     owner = "tune_pd"
     if objective not in OBJECTIVES:
@@ -549,10 +555,12 @@ def tune_pd(
 
     def callback(intermediate_result) -> None:  # scipy passes the result by this name
         history.append(sign * float(intermediate_result.fun))
+        report(len(history), maxiter)
 
     bounds = [tuple(map(float, proportional_bounds)), tuple(map(float, derivative_bounds))]
-    result = differential_evolution(cost, bounds, popsize=popsize, maxiter=maxiter, tol=tol, seed=seed, polish=polish,
-                                    callback=callback)
+    with reporting(owner, progress, "generations") as report:
+        result = differential_evolution(cost, bounds, popsize=popsize, maxiter=maxiter, tol=tol, seed=seed,
+                                        polish=polish, callback=callback)
     best = controller(result.x)
     before, frf_before, lobes_before = _figures(metrics, loop.open_loop_frf())
     after, frf_after, lobes_after = _figures(metrics, loop.frf({name: best}))

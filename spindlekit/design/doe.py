@@ -31,7 +31,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 from scipy import stats
 
-from spindlekit.design.parallel import Progress
+from spindlekit.progress import ProgressArgument
 from spindlekit.design.sweep import DesignFamily, SweepResult, as_family, evaluate_points
 from spindlekit.errors import NotFoundError, ParameterError
 
@@ -314,7 +314,7 @@ def run_taguchi(
     metrics=None,
     *,
     executor: Any = None,
-    progress: Progress | None = None,
+    progress: ProgressArgument = None,
 ) -> TaguchiStudy:
     """Evaluate the 27 runs of a Taguchi design.
 

@@ -21,7 +21,8 @@ import numpy as np
 from scipy.optimize import OptimizeResult, differential_evolution
 
 from spindlekit.design.metrics import UNITS, DesignMetrics, is_larger_better
-from spindlekit.design.parallel import ParallelMap, Progress
+from spindlekit.design.parallel import ParallelMap
+from spindlekit.progress import ProgressArgument, reporting
 from spindlekit.design.sweep import DesignFamily, as_family
 from spindlekit.errors import ParameterError
 
@@ -169,7 +170,7 @@ def optimize_design(
     tol: float = 1e-3,
     seed: int | None = None,
     polish: bool = False,
-    progress: Progress | None = None,
+    progress: ProgressArgument = None,
 ) -> DesignOptimum:
     """Optimise design parameters with differential evolution on the physics model.
 
@@ -200,7 +201,8 @@ def optimize_design(
     popsize, maxiter, tol, seed, polish
         Of :func:`scipy.optimize.differential_evolution` (``popsize`` is per parameter).
     progress
-        Called as ``progress(generation, maxiter)`` after each generation.
+        ``True`` for a progress bar, or a callable called as
+        ``progress(generation, maxiter)`` after each generation (:mod:`spindlekit.progress`).
     """
     family = as_family(family)
     maximize = is_larger_better(objective) if maximize is None else bool(maximize)
@@ -212,10 +214,9 @@ def optimize_design(
     def callback(intermediate_result: OptimizeResult) -> None:  # scipy passes the result by this name
         fun = float(intermediate_result.fun)
         history.append(-fun if maximize else fun)
-        if progress is not None:
-            progress(len(history), maxiter)
+        report(len(history), maxiter)
 
-    with ParallelMap(executor) as mapper:
+    with reporting("optimize_design", progress, "generations") as report, ParallelMap(executor) as mapper:
         options: dict[str, Any] = {} if mapper.serial else {"workers": mapper, "updating": "deferred"}
         result = differential_evolution(function, space.bounds, popsize=popsize, maxiter=maxiter, tol=tol, seed=seed,
                                         polish=polish, integrality=np.array(space.integers), callback=callback,

@@ -29,6 +29,7 @@ from contextlib import contextmanager
 from typing import Any, Callable, Iterator, Sequence
 
 from spindlekit.errors import ParameterError
+from spindlekit.progress import Progress, ProgressArgument, reporting
 
 #: Chunks per worker: enough to balance the load, few enough to keep the messaging cheap.
 CHUNKS_PER_WORKER = 8
@@ -36,8 +37,6 @@ CHUNKS_PER_WORKER = 8
 #: compiled kernels) is running is unsafe.
 _SPAWN = multiprocessing.get_context("spawn")
 _THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
-
-Progress = Callable[[int, int], None]
 
 
 def is_dask_client(executor: Any) -> bool:
@@ -171,7 +170,7 @@ def _submit(executor: Any, function, items: list, progress: Progress | None) -> 
 
 
 def evaluate_all(function: Callable[[Any], Any], items: Sequence[Any], executor: Any = None,
-                 progress: Progress | None = None) -> list:
+                 progress: ProgressArgument = None) -> list:
     """``[function(item) for item in items]``, in order, on the chosen executor.
 
     Parameters
@@ -184,15 +183,15 @@ def evaluate_all(function: Callable[[Any], Any], items: Sequence[Any], executor:
         Where to run (see the module notes): ``None``/``"processes"``,
         ``"serial"``, a process count, an ``Executor`` or a Dask ``Client``.
     progress
-        Called as ``progress(done, total)`` as results come in (the command
-        line draws its progress bar with it).
+        ``True`` for a progress bar, or a callable called as
+        ``progress(done, total)`` as results come in (:mod:`spindlekit.progress`).
     """
     items = list(items)
     if not items:
         _check(executor)
         return []
-    with opened(executor, len(items)) as where:
-        return _submit(where, function, items, progress)
+    with reporting("evaluate_all", progress, "designs") as report, opened(executor, len(items)) as where:
+        return _submit(where, function, items, report)
 
 
 class ParallelMap:

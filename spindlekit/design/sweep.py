@@ -31,7 +31,8 @@ from spindlekit.files import atomic_open
 from spindlekit.model.assembly import Assembly
 
 from spindlekit.design.metrics import UNITS, DesignMetrics
-from spindlekit.design.parallel import Progress, evaluate_all
+from spindlekit.design.parallel import evaluate_all
+from spindlekit.progress import ProgressArgument
 
 
 @dataclass(frozen=True)
@@ -219,7 +220,7 @@ def evaluate_points(
     metrics: DesignMetrics | None = None,
     *,
     executor: Any = None,
-    progress: Progress | None = None,
+    progress: ProgressArgument = None,
 ) -> SweepResult:
     """Evaluate the metrics at given design points.
 
@@ -252,7 +253,7 @@ def sweep(
     *,
     product: bool = True,
     executor: Any = None,
-    progress: Progress | None = None,
+    progress: ProgressArgument = None,
 ) -> SweepResult:
     """Sweep design parameters and evaluate the metrics at every point.
 

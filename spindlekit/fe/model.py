@@ -29,6 +29,7 @@ from spindlekit.fe.banded import BandedSweep
 from spindlekit.fe.builder import MatrixBuilder
 from spindlekit.fe.mesh import Dof, Mesh, discretise
 from spindlekit.model.ports import Port
+from spindlekit.progress import ProgressArgument, reporting
 from spindlekit.results.frf import FRF, receptance_units
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -814,8 +815,12 @@ class FEModel:
         """Damping ratios of the ``n`` lowest modes."""
         return self.modes(n).damping_ratios
 
-    def campbell(self, speeds_rpm: Sequence[float], n_modes: int = 8) -> Campbell:
-        """Natural frequencies of the ``n_modes`` lowest modes over a range of speeds."""
+    def campbell(self, speeds_rpm: Sequence[float], n_modes: int = 8, *, progress: ProgressArgument = None) -> Campbell:
+        """Natural frequencies of the ``n_modes`` lowest modes over a range of speeds.
+
+        ``progress``: ``True`` for a progress bar, or ``progress(done, total)``
+        called after each speed (:mod:`spindlekit.progress`).
+        """
         owner = f"FE model '{self.name}'.campbell"
         speeds = checks.finite_array(owner, "speeds_rpm", speeds_rpm, ndim=1, min_size=1)
         n_modes = checks.integer_in(owner, "n_modes", n_modes, 1, self.n_dofs, "the model's DOFs")
@@ -824,11 +829,13 @@ class FEModel:
         freqs = np.empty((speeds.size, n_modes))
         zeta = np.empty((speeds.size, n_modes))
         whirl = []
-        for k, speed in enumerate(speeds):
-            modes = self.at_speed(speed).modes(n_modes)
-            freqs[k, : len(modes)] = modes.natural_frequencies
-            zeta[k, : len(modes)] = modes.damping_ratios
-            whirl.append(modes.whirl)
+        with reporting(owner, progress, "Campbell speeds") as report:
+            for k, speed in enumerate(speeds):
+                modes = self.at_speed(speed).modes(n_modes)
+                freqs[k, : len(modes)] = modes.natural_frequencies
+                zeta[k, : len(modes)] = modes.damping_ratios
+                whirl.append(modes.whirl)
+                report(k + 1, speeds.size)
         return Campbell(speeds, freqs, zeta, whirl)
 
     # statics and reduction --------------------------------------------------

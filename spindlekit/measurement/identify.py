@@ -46,6 +46,7 @@ from scipy.optimize import least_squares
 
 from spindlekit import checks
 from spindlekit.errors import ParameterError
+from spindlekit.progress import Progress, ProgressArgument, reporting
 from spindlekit.results.frf import FRF
 from spindlekit.results.units import to_receptance
 
@@ -247,14 +248,16 @@ class StabilisationDiagram:
         return plot_stabilisation(self, ax=ax)
 
 
-def _stabilisation(data: _Data, max_order: int, freq_tol: float,
-                   damping_tol: float) -> tuple[StabilisationDiagram, np.ndarray]:
-    """The diagram and the poles of the highest order."""
+def _stabilisation(data: _Data, max_order: int, freq_tol: float, damping_tol: float,
+                   report: Progress = lambda done, total: None, total: int | None = None
+                   ) -> tuple[StabilisationDiagram, np.ndarray]:
+    """The diagram and the poles of the highest order; ``report(done, total)`` after each order."""
     lscf = _LSCF(data, max_order)
     orders = np.arange(2, max_order + 1)
+    total = orders.size if total is None else total
     freqs, zetas, status = [], [], []
     previous_f = previous_z = top = np.empty(0)
-    for order in orders:
+    for done, order in enumerate(orders, 1):
         try:
             top = lscf.poles(int(order))
         except np.linalg.LinAlgError:
@@ -270,14 +273,15 @@ def _stabilisation(data: _Data, max_order: int, freq_tol: float,
         zetas.append(z)
         status.append(st)
         previous_f, previous_z = f, z
+        report(done, total)
     diagram = StabilisationDiagram(orders, freqs, zetas, status, data.freqs, np.abs(data.values).sum(axis=1),
                                    freq_tol, damping_tol)
     return diagram, top
 
 
 def stabilisation(frf: "Measured", max_order: int = 40, freq_range: tuple[float, float] | None = None,
-                  weighting: str = "auto",
-                  freq_tol: float = 0.01, damping_tol: float = 0.05) -> StabilisationDiagram:
+                  weighting: str = "auto", freq_tol: float = 0.01, damping_tol: float = 0.05, *,
+                  progress: ProgressArgument = None) -> StabilisationDiagram:
     """Stabilisation diagram of LSCF fits of orders 2..``max_order``.
 
     Parameters
@@ -295,9 +299,14 @@ def stabilisation(frf: "Measured", max_order: int = 40, freq_range: tuple[float,
         known, else uniform).
     freq_tol, damping_tol
         Relative change from the previous order within which a pole is stable.
+    progress
+        ``True`` for a progress bar, or a callable called as
+        ``progress(done, total)`` after each order (:mod:`spindlekit.progress`).
     """
     checks.integer_in("stabilisation", "max_order", max_order, 2, MAX_ORDER, ORDER_WHY)
-    return _stabilisation(_prepare(frf, freq_range, weighting), max_order, freq_tol, damping_tol)[0]
+    data = _prepare(frf, freq_range, weighting)
+    with reporting("stabilisation", progress, "LSCF orders") as report:
+        return _stabilisation(data, max_order, freq_tol, damping_tol, report)[0]
 
 
 # the linear part: modal constants and residuals -------------------------------------------
@@ -591,6 +600,7 @@ def fit(
     min_prominence: float = 0.05,
     min_contribution: float = 0.01,
     exponential_decay: float | None = None,
+    progress: ProgressArgument = None,
 ) -> ModalFit:
     """Identify modal parameters from a receptance.
 
@@ -625,6 +635,11 @@ def fit(
     exponential_decay
         Exponential-window decay, 1/s, when ``frf`` is a plain FRF measured
         with one.
+    progress
+        ``True`` for a progress bar, or a callable called as
+        ``progress(done, total)`` (:mod:`spindlekit.progress`): after each
+        LSCF order of ``"lscf"``, and once more when the modal constants
+        (and the refinement) are done.
     """
     owner = "identify.fit"
     if method not in METHODS:
@@ -633,17 +648,21 @@ def fit(
         n_modes = checks.integer_in(owner, "n_modes", n_modes, 1, MAX_ORDER // 2, ORDER_WHY)
     data = _prepare(frf, freq_range, weighting, exponential_decay)
     diagram = None
-    if method == "lscf":
-        if max_order is None:
-            max_order = 40 if n_modes is None else max(2 * n_modes + 24, 32)
-        max_order = checks.integer_in(owner, "max_order", max_order, 2 * (n_modes or 1), MAX_ORDER, ORDER_WHY)
-        diagram, top = _stabilisation(data, max_order, freq_tol, damping_tol)
-        wn, zeta = _select(diagram, n_modes, data, top, lower_residual, upper_residual, min_contribution)
-    else:
-        wn, zeta = _peak_poles(data, n_modes, min_prominence)
-    if refine:
-        wn, zeta = _refine(data, wn, zeta, lower_residual, upper_residual)
-    coefficients, _ = _solve_linear(data, wn, zeta, lower_residual, upper_residual)
+    with reporting(owner, progress, "modal fit") as report:
+        if method == "lscf":
+            if max_order is None:
+                max_order = 40 if n_modes is None else max(2 * n_modes + 24, 32)
+            max_order = checks.integer_in(owner, "max_order", max_order, 2 * (n_modes or 1), MAX_ORDER, ORDER_WHY)
+            total = max_order  # orders 2..max_order, then the constants
+            diagram, top = _stabilisation(data, max_order, freq_tol, damping_tol, report, total)
+            wn, zeta = _select(diagram, n_modes, data, top, lower_residual, upper_residual, min_contribution)
+        else:
+            total = 1
+            wn, zeta = _peak_poles(data, n_modes, min_prominence)
+        if refine:
+            wn, zeta = _refine(data, wn, zeta, lower_residual, upper_residual)
+        coefficients, _ = _solve_linear(data, wn, zeta, lower_residual, upper_residual)
+        report(total, total)
     if method == "peak" and not refine:
         # the quick start proper: constants from the imaginary part at each peak, R = -2 zeta wn^2 Im H(wn)
         at_peak = np.stack([np.interp(wn, data.omega, data.values[:, e].imag) for e in range(data.values.shape[1])], 1)

@@ -10,6 +10,7 @@ import numpy as np
 from spindlekit import checks
 from spindlekit.errors import ParameterError
 from spindlekit.process import CuttingProcess
+from spindlekit.progress import ProgressArgument, reporting
 
 from spindlekit.stability import fdm, sd
 from spindlekit.stability.diagram import StabilityDiagram
@@ -33,6 +34,8 @@ DEFAULT_STEPS_PER_CYCLE = 25
 #: Fewest time steps per tooth period chosen by default.
 DEFAULT_MIN_STEPS = 40
 OWNER = "lobes"
+#: Speeds per progress report of the time-periodic methods (each batch is one vectorised search).
+PROGRESS_SPEEDS = 16
 logger = logging.getLogger(__name__)
 
 
@@ -48,6 +51,7 @@ def lobes(
     depth_max: float | None = None,
     depth_steps: int = 24,
     tolerance: float = 1e-3,
+    progress: ProgressArgument = None,
 ) -> StabilityDiagram:
     """Stability lobe diagram: the limiting axial depth of cut over spindle speed.
 
@@ -91,6 +95,12 @@ def lobes(
         thinner than ``depth_max / depth_steps`` can be missed).
     tolerance
         Relative width of the final depth bracket of ``sd``/``fdm``.
+    progress
+        ``True`` for a progress bar, or a callable called as
+        ``progress(done, total)`` with the number of speeds done
+        (:mod:`spindlekit.progress`): ``sd``/``fdm`` report every
+        :data:`PROGRESS_SPEEDS` speeds, the frequency-domain methods (a
+        fraction of a second) once at the end.
 
     Returns
     -------
@@ -135,7 +145,9 @@ def lobes(
 
     if method in ("zoa", "zoa3d", "tlusty"):
         directions = ("x", "y", "z") if method == "zoa3d" else ("x", "y")
-        coverage = _frequency_domain(structure, process, speeds, method, freqs, symmetric, directions)
+        with reporting(OWNER, progress, "lobes") as report:
+            coverage = _frequency_domain(structure, process, speeds, method, freqs, symmetric, directions)
+            report(speeds.size, speeds.size)
         source = getattr(structure, "label", "") or f"the {type(structure).__name__}"
         known = coverage.boundary != "unknown"
         return StabilityDiagram(speeds, coverage.depth_limit, np.where(known, coverage.freq, np.nan),
@@ -163,20 +175,27 @@ def lobes(
     freq = np.full(speeds.size, np.nan)
     kinds = np.full(speeds.size, "none", dtype=object)
     ceiling = np.full(speeds.size, depth_max)
-    for count, group in _step_groups(modes, geometry, speeds, steps):
-        _check_size(modes, geometry, count, group.size, depth_steps)
-        model = PeriodicModel(modes, geometry, count)
-        if steps is not None:
-            _check_resolution(model, speeds[group])
-        pending, height = group, depth_max
-        for _ in range(raises + 1):
-            d, f, k = lobes_by_discretization(model, builder, speeds[pending], process.process_damping, height,
-                                              depth_steps, tolerance)
-            depth[pending], freq[pending], kinds[pending], ceiling[pending] = d, f, k, height
-            pending = pending[~np.isfinite(d)]
-            if pending.size == 0:
-                break
-            height *= 4.0
+    # speeds are searched in batches; with a progress report, in batches of PROGRESS_SPEEDS (the same results)
+    batch = speeds.size if progress is None or progress is False else PROGRESS_SPEEDS
+    done = 0
+    with reporting(OWNER, progress, f"lobes ({method})") as report:
+        for count, group in _step_groups(modes, geometry, speeds, steps):
+            _check_size(modes, geometry, count, group.size, depth_steps)
+            model = PeriodicModel(modes, geometry, count)
+            if steps is not None:
+                _check_resolution(model, speeds[group])
+            for start in range(0, group.size, batch):
+                pending, height = group[start:start + batch], depth_max
+                for _ in range(raises + 1):
+                    d, f, k = lobes_by_discretization(model, builder, speeds[pending], process.process_damping,
+                                                      height, depth_steps, tolerance)
+                    depth[pending], freq[pending], kinds[pending], ceiling[pending] = d, f, k, height
+                    pending = pending[~np.isfinite(d)]
+                    if pending.size == 0:
+                        break
+                    height *= 4.0
+                done += min(batch, group.size - start)
+                report(done, speeds.size)
     # speeds without a boundary were searched up to the last (largest) height
     return StabilityDiagram(speeds, depth, freq, kinds.astype(str), method, depth_max=float(ceiling.max()),
                             label=label)
