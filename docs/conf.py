@@ -121,3 +121,4 @@ HERE = Path(__file__).resolve().parent
 generate_pages.write(HERE / "api")
 generate_pages.write_cli(HERE / "_generated" / "cli_help.rst")
 generate_pages.write_contributed(HERE, HERE / "_generated" / "contributed.rst")
+generate_pages.write_benchmarks(HERE.parent / "benchmarks", HERE / "_generated" / "benchmarks.rst")

@@ -151,3 +151,44 @@ def write_contributed(folder: Path, target: Path) -> None:
             lines += [".. toctree::", "   :maxdepth: 1", f"   :caption: {caption}", "", *(f"   {p}" for p in present), ""]
     target.parent.mkdir(parents=True, exist_ok=True)
     target.write_text("\n".join(lines) + "\n")
+
+
+def _summary(script: Path) -> str:
+    """The first paragraph of a benchmark script's docstring, and its paragraph of targets if it has one."""
+    import ast
+
+    doc = ast.get_docstring(ast.parse(script.read_text())) or ""
+    paragraphs = [" ".join(p.split()) for p in doc.split("\n\n") if p.strip()]
+    keep = paragraphs[:1] + [p for p in paragraphs[1:] if p.lower().startswith(("target", "the target"))]
+    return "\n\n".join(keep)
+
+
+def write_benchmarks(scripts: Path, target: Path) -> None:
+    """Write the benchmarks page's body from the records of ``benchmarks/record.py`` (``scripts/results``).
+
+    One section per benchmark script: what it measures (its docstring), and
+    what it printed when it was last recorded, with the commit, date and
+    machine. A script without a record is listed as such, so the page cannot
+    omit one silently.
+    """
+    import json
+    import sys
+
+    sys.path.insert(0, str(scripts))
+    from record import RESULTS, scripts as benchmark_scripts  # the recorder decides what a benchmark is
+
+    lines = []
+    for name in benchmark_scripts():
+        title = f"``benchmarks/{name}.py``"
+        lines += [title, "-" * len(title), "", _summary(scripts / f"{name}.py"), ""]
+        path = RESULTS / f"{name}.json"
+        if not path.is_file():
+            lines += [f"Not recorded yet: run ``python benchmarks/record.py {name}``.", ""]
+            continue
+        entry = json.loads(path.read_text())
+        lines += [f"Recorded at commit ``{entry['commit']}`` on {entry['date']} ({entry['machine']}; the run took "
+                  f"{entry['seconds']:g} s):", "", ".. code-block:: text", ""]
+        lines += ["   " + line if line.strip() else "" for line in entry["output"].rstrip().splitlines()]
+        lines.append("")
+    target.parent.mkdir(parents=True, exist_ok=True)
+    target.write_text("\n".join(lines) + "\n")

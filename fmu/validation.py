@@ -85,7 +85,22 @@ class CaseResult:
 
 @dataclass
 class ValidationReport:
-    """The outcome of :func:`validate`."""
+    """The outcome of :func:`validate`: fmpy's problems, and the simulated cases against the native model.
+
+    Examples
+    --------
+    An ideal PD law has no state: the controller FMU's force is
+    ``-(k_p x + k_d v)`` at every step, exactly as the library's own
+    discretisation of :class:`~spindlekit.components.PDController`:
+
+    >>> from spindlekit import fmu
+    >>> from spindlekit.components import PDController
+    >>> report = fmu.validate(fmu.export_controller(PDController(proportional=2e6, derivative=3000.0), "pd.fmu"))
+    >>> report.problems, [case.name for case in report.cases], report.max_error, report.passed
+    ([], ['controller'], 0.0, True)
+    >>> print(report.summary().splitlines()[-1])
+      PASSED: max error 0.00e+00 (tolerance 1e-06)
+    """
 
     path: Path
     fmi_version: str
@@ -473,6 +488,21 @@ def validate(path: str | Path, structure=None, process=None, *, revolutions: flo
     -------
     ValidationReport
         fmpy's problems, the cases with their errors; ``passed``, ``max_error``, ``summary()``.
+
+    Examples
+    --------
+    Export the PD controller FMU, validate it and record the result inside
+    the file for whoever receives it (a cutting FMU is validated the same
+    way, with four simulated cases against :func:`spindlekit.simulate.milling`):
+
+    >>> import zipfile
+    >>> from spindlekit import fmu
+    >>> from spindlekit.components import PDController
+    >>> path = fmu.export_controller(PDController(proportional=2e6, derivative=3000.0), "pd.fmu")
+    >>> fmu.validate(path, record=True).passed
+    True
+    >>> "documentation/validation.html" in zipfile.ZipFile(path).namelist()
+    True
     """
     from fmpy import read_model_description
     from fmpy.validation import validate_fmu
