@@ -21,6 +21,7 @@ from spindlekit.assemblies.maxmill import (BEARING_DATA, SPINDLE_DIAMETERS, SPIN
                                            THESIS_RING, THESIS_TOOL_MATERIAL, TOOL_MATERIAL)
 from spindlekit.components import Absorber, BeamSegment, Bearing, Clamp, CuttingProcess, EndMill
 from spindlekit.components import radial_stiffness_from_geometry
+from spindlekit.errors import NotFoundError
 from spindlekit.model.assembly import Assembly
 from spindlekit.process.reference import THESIS_KR, THESIS_KT
 from spindlekit.results import ModalModel, ToolTipModes
@@ -103,7 +104,8 @@ class Case:
         for r in self.rows:
             if r.quantity == quantity:
                 return r
-        raise KeyError(f"case '{self.title}' has no row {quantity!r}")
+        raise NotFoundError(f"case '{self.title}': parameter 'quantity': no row {quantity!r}; the rows are "
+                            f"{', '.join(r.quantity for r in self.rows)}")
 
 
 def _tip(asm: Assembly, n_modes: int = 12) -> ToolTipModes:
