@@ -19,3 +19,27 @@ def test_the_documentation_builds_without_warnings(tmp_path):
     assert (html / "index.html").is_file(), "the build stopped early (a script exited?)\n" + done.stderr[-5000:]
     for page in ("index.html", "getting_started.html", "api/index.html", "auto_examples/index.html", "cli.html"):
         assert (html / page).is_file(), page
+
+
+def test_the_benchmarks_page_shows_what_the_scripts_printed(tmp_path, monkeypatch):
+    sys.path.insert(0, str(ROOT / "docs"))
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import generate_pages
+    import record
+
+    monkeypatch.setattr(record, "RESULTS", tmp_path / "results")
+    (tmp_path / "results").mkdir()
+    names = record.scripts()
+    assert {"frf", "stability", "simulate"} <= set(names) and not {"timing", "record"} & set(names)
+    printed = "fast path (solve)     4.40 ms\nratio baseline / fast    1020x\n"
+    entry = {"script": "benchmarks/frf.py", "commit": "abc1234", "date": "2026-01-01 00:00 UTC",
+             "machine": "x86_64, 2 cores", "seconds": 12.5, "output": printed}
+    (tmp_path / "results" / "frf.json").write_text(__import__("json").dumps(entry))
+    page = tmp_path / "benchmarks.rst"
+    generate_pages.write_benchmarks(ROOT / "benchmarks", page)
+    text = page.read_text()
+    for line in printed.splitlines():  # verbatim, as a literal block
+        assert f"   {line}\n" in text
+    assert "commit ``abc1234``" in text and text.count("Not recorded yet") == len(names) - 1
+    for name in names:
+        assert f"``benchmarks/{name}.py``" in text
