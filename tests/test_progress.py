@@ -91,3 +91,22 @@ def test_true_draws_a_bar_and_anything_else_is_refused(capsys):
         evaluate_all(abs, [-1], "serial", progress="yes")
     with pytest.raises(ParameterTypeError, match=r"lobes: parameter 'progress'"):
         lobes(BENCHMARK, SLOT, [10000.0], progress=1)
+
+
+def test_the_long_subcommands_draw_a_bar(monkeypatch, tmp_path, capsys):
+    from spindlekit.cli.main import main
+    from spindlekit.measurement.fileformats import write_csv
+    from spindlekit.progress import ProgressBar
+
+    calls: list[tuple[str, int, int]] = []
+    monkeypatch.setattr(ProgressBar, "__call__", lambda self, done, total: calls.append((self.label, done, total)))
+    assert main(["campbell", "maxmill", "--points", "3", "-n", "2"]) == 0
+    assert calls == [("Campbell speeds", k, 3) for k in (1, 2, 3)]
+    calls.clear()
+    assert main(["lobes", "maxmill", "--points", "50", "--rows", "2"]) == 0
+    assert calls == [("zoa lobes", 50, 50)]
+    calls.clear()
+    frf = tmp_path / "tip.csv"
+    write_csv(BENCHMARK.frf(np.linspace(500.0, 1500.0, 400), "x"), frf)
+    assert main(["fit", str(frf), "--modes", "1", "--max-order", "8"]) == 0
+    assert [c[1:] for c in calls] == [(k, 8) for k in range(1, 9)] and {c[0] for c in calls} == {"modal fit"}

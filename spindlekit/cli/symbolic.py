@@ -23,17 +23,22 @@ def _element(name: str):
 def cmd_check(args: argparse.Namespace) -> int:
     from spindlekit.symbolic.verification import check
 
+    from spindlekit.cli.progress import ProgressBar
+
     names = args.elements or list(_elements())
     failed = 0
     total = 0
-    for name in names:
-        start = time.perf_counter()
-        element = _element(name)
-        report = check(element)
-        total += len(report)
-        failed += len(report.failed)
-        print(report.summary() if not args.quiet else report.summary().splitlines()[0])
-        print(f"  ({name}: derived or loaded and checked in {time.perf_counter() - start:.2f} s)\n", file=sys.stderr)
+    with ProgressBar("elements") as bar:  # a derivation with an empty cache takes seconds to minutes
+        for done, name in enumerate(names, 1):
+            start = time.perf_counter()
+            element = _element(name)
+            report = check(element)
+            total += len(report)
+            failed += len(report.failed)
+            print(report.summary() if not args.quiet else report.summary().splitlines()[0])
+            print(f"  ({name}: derived or loaded and checked in {time.perf_counter() - start:.2f} s)\n",
+                  file=sys.stderr)
+            bar(done, len(names))
     print(f"{total} checks of {len(names)} elements: " + ("all passed" if not failed else f"{failed} FAILED"))
     return 0 if not failed else 1
 
