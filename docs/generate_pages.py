@@ -36,6 +36,7 @@ PACKAGES = [
     ("spindlekit.symbolic", "Symbolic element matrices"),
     ("spindlekit.validation", "Validation: the solid-of-revolution cross-check"),
     ("spindlekit.errors", "Errors and warnings"),
+    ("spindlekit.progress", "Progress of long calls"),
     ("spindlekit.conventions", "Conventions"),
     ("spindlekit", "The top-level package"),
 ]

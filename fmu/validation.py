@@ -520,10 +520,10 @@ def validate(path: str | Path, structure=None, process=None, *, revolutions: flo
     report = ValidationReport(path, version, problems, tolerance=tolerance)
     if not problems:
         meta = read_metadata(path)
-        if meta["model"] == "controller":
-            _validate_controller(path, report)
-        else:
-            with reporting("fmu.validate", progress, "validation cases") as report_progress:
+        with reporting("fmu.validate", progress, "validation cases") as report_progress:
+            if meta["model"] == "controller":
+                _validate_controller(path, report)
+            else:
                 _validate_cutting(path, structure, process, revolutions, report, report_progress)
     if record:
         record_report(path, report)
