@@ -2,8 +2,9 @@
 
 Run: ``python benchmarks/record.py`` (every script) or ``python benchmarks/record.py frf stability``.
 Each script runs in a fresh interpreter from the repository root; its
-standard output is stored, with the commit, the date, the machine and the
-wall time of the run, in ``benchmarks/results/<script>.json``. The page
+standard output is stored, with the commit, the date, the machine, its load
+average when the run started (other work on a shared machine slows every
+time, less the ratios) and the wall time of the run, in ``benchmarks/results/<script>.json``. The page
 (``docs/benchmarks.rst``) is written from these records when the docs are
 built (``docs/generate_pages.py``), so every figure on it is one a script
 printed, never one typed by hand; each section says when and where it was
@@ -44,6 +45,7 @@ def _machine() -> str:
 
 def record(name: str) -> Path:
     """Run ``benchmarks/<name>.py`` and write its record; a failing script raises with its error output."""
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), str(HERE), os.environ.get("PYTHONPATH", "")]),
            "MPLBACKEND": "Agg"}
     start = time.perf_counter()
@@ -56,7 +58,8 @@ def record(name: str) -> Path:
     path = RESULTS / f"{name}.json"
     entry = {"script": f"benchmarks/{name}.py", "commit": _commit(),
              "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
-             "machine": _machine(), "seconds": round(seconds, 1), "output": done.stdout}
+             "machine": _machine(), "load": None if load is None else round(load, 1), "seconds": round(seconds, 1),
+             "output": done.stdout}
     partial = path.with_suffix(".json.part")
     partial.write_text(json.dumps(entry, indent=1) + "\n")
     partial.replace(path)

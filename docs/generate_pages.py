@@ -187,8 +187,9 @@ def write_benchmarks(scripts: Path, target: Path) -> None:
             lines += [f"Not recorded yet: run ``python benchmarks/record.py {name}``.", ""]
             continue
         entry = json.loads(path.read_text())
-        lines += [f"Recorded at commit ``{entry['commit']}`` on {entry['date']} ({entry['machine']}; the run took "
-                  f"{entry['seconds']:g} s):", "", ".. code-block:: text", ""]
+        load = f", load average {entry['load']:g} at the start" if entry.get("load") is not None else ""
+        lines += [f"Recorded at commit ``{entry['commit']}`` on {entry['date']} ({entry['machine']}{load}; the run "
+                  f"took {entry['seconds']:g} s):", "", ".. code-block:: text", ""]
         lines += ["   " + line if line.strip() else "" for line in entry["output"].rstrip().splitlines()]
         lines.append("")
     target.parent.mkdir(parents=True, exist_ok=True)
