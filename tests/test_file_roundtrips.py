@@ -184,3 +184,13 @@ def test_a_failed_write_keeps_the_old_file_and_leaves_no_other(tmp_path, monkeyp
             write_frf(frf, path)
     assert path.read_bytes() == b"the old file"
     assert [p.name for p in tmp_path.iterdir()] == [target]
+
+
+def test_uff_labels_keep_leading_blanks_and_refuse_trailing_ones(tmp_path):
+    # hypothesis found "  x" read back as "x": the reader stripped what the field keeps
+    h = FRF(np.array([1.0, 2.0]), np.array([1e-6, 2e-6j]), "  x", "  x")
+    for binary in (True, False):
+        write_uff58(h, tmp_path / "h.uff", binary=binary)
+        assert read_frf(tmp_path / "h.uff").outputs == ["  x"]
+    with pytest.raises(ParameterError, match=r"output label 'x ' ends with blanks"):
+        write_uff58(FRF(np.array([1.0, 2.0]), np.array([1e-6, 2e-6j]), "x ", "x"), tmp_path / "g.uff")

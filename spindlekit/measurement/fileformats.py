@@ -142,10 +142,13 @@ def write_uff58(frf: FRF, path: str | Path, binary: bool = False) -> Path:
     if frf.freqs.size < 2:
         raise ParameterError(f"{owner}: a dataset 58 needs at least two frequency lines, the FRF has {frf.freqs.size}")
     _check_uff_text(owner, "label", frf.label or _UFF_NONE, _UFF_ID_LENGTH)
-    for label in frf.outputs:
-        _check_uff_text(owner, f"output label {label!r}", f"response: {label}", _UFF_ID_LENGTH)
-    for label in frf.inputs:
-        _check_uff_text(owner, f"input label {label!r}", f"reference: {label}", _UFF_ID_LENGTH)
+    for role, labels in (("output", frf.outputs), ("input", frf.inputs)):
+        for label in labels:
+            prefix = "response: " if role == "output" else "reference: "
+            _check_uff_text(owner, f"{role} label {label!r}", prefix + label, _UFF_ID_LENGTH)
+            if label != label.rstrip():
+                raise ParameterError(f"{owner}: the {role} label {label!r} ends with blanks, which its universal-file "
+                                     "field pads and cannot keep; remove them")
     n_out, n_in = (1, 1) if frf.is_pair else frf.values.shape[1:]
     values = frf.values.reshape(frf.freqs.size, n_out, n_in)
     coherence = None if frf.coherence is None else frf.coherence.reshape(frf.freqs.size, n_out, n_in)
@@ -229,7 +232,7 @@ def _uff_label(dataset: dict, role: str) -> str:
     id_line = dataset.get("id2" if role == "rsp" else "id3", "")
     prefix = "response: " if role == "rsp" else "reference: "
     if isinstance(id_line, str) and id_line.startswith(prefix):
-        return id_line[len(prefix):].strip()
+        return id_line[len(prefix):].rstrip()  # a label may begin with blanks; the field pads its end
     code = abs(int(dataset[f"{role}_dir"]))
     node = int(dataset[f"{role}_node"])
     return f"{node} {_UFF_DIRECTION_NAMES[code]}" if code in _UFF_DIRECTION_NAMES else f"{node}"
