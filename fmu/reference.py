@@ -33,6 +33,7 @@ import numpy as np
 from spindlekit.errors import NotFoundError, ParameterError
 from spindlekit.timedomain import simulation as simulate
 from spindlekit.timedomain.kernel import step_milling
+from spindlekit.timedomain.state_basis import discretised_update
 
 if TYPE_CHECKING:  # pragma: no cover
     from spindlekit.components import CuttingProcess
@@ -145,17 +146,18 @@ class NativeRun:
         self.last_chip = 0.0
 
     def _tip(self) -> np.ndarray:
-        n = self.linear.n_dofs
-        return self.linear.P[:3] @ self.state[:n]
+        return self.arrays["pd"][:3] @ self.state
 
     def _discretise(self, speed: float) -> None:
-        """The kernel's arrays at a new speed (the rules of simulate.prepare)."""
+        """The kernel's arrays at a new speed (the rules of simulate.prepare); the state carries over."""
         linear, a = self.linear, self.arrays
         dt = 60.0 / (speed * self.grid.steps_per_revolution)
         if linear.gyroscopic is not None:
             linear = dataclasses.replace(linear, C=linear.viscous + speed * 2 * math.pi / 60 * linear.gyroscopic)
-        a["phi"], a["gamma"] = simulate.zero_order_hold(linear, dt)
-        a["phi_half"], a["gamma_half"] = simulate.zero_order_hold(linear, dt / 2)
+        physical = a["transform"] @ self.state
+        update, basis = discretised_update(linear, dt)
+        a.update(update)
+        self.state = basis.inverse @ physical
         for c, ch in enumerate(self.channels):
             ad, bd, cc, dd = ch.controller.discretise(dt)
             m = ad.shape[0]
@@ -205,7 +207,8 @@ class NativeRun:
         u, v, force = np.zeros((steps, n_points)), np.zeros((steps, 3)), np.zeros((steps, 3))
         chip = np.zeros((steps, self.process.tool.teeth))
         done = step_milling(
-            steps, a["phi"], a["gamma"], a["phi_half"], a["gamma_half"], a["pd"], a["pv"], self.state,
+            steps, a["phi"], a["gamma"], a["phi_half"], a["gamma_half"], a["pd"], a["pv"], a["row_lo"], a["row_hi"],
+            self.state,
             g.tooth_bin, g.slice_lag, g.runout, g.cut_mask, g.sin_phi, g.cos_phi, a["sin_kappa"], a["cos_kappa"],
             self.slice_width, self.ramp_steps, a["coefficients"], a["force_exponent"], a["process_damping"],
             self.feed_per_step, self.surface, a["bearing_point"], a["bearing_balls"], a["bearing_cos_alpha"],
@@ -228,16 +231,16 @@ class NativeRun:
 
     def outputs(self) -> dict[str, float]:
         """The FMU's outputs at the current time (the last internal step boundary)."""
-        n = self.linear.n_dofs
-        a, p = self.arrays, self.linear.P
-        tip, velocity = p[:3] @ self.state[:n], p[:3] @ self.state[n:]
+        a = self.arrays
+        tip, velocity = a["pd"][:3] @ self.state, a["pv"][:3] @ self.state
         middle = a["phi_half"] @ self.state + a["gamma_half"] @ self.previous_force
-        sensed = p[list(self.sensor)]
+        sensor = list(self.sensor)
+        displacement, sensed_velocity = a["pd"][sensor] @ middle, a["pv"][sensor] @ middle
         out = {f"tool_tip_{d}": tip[k] for k, d in enumerate("xyz")}
         out.update({f"tool_tip_velocity_{d}": velocity[k] for k, d in enumerate("xyz")})
         out.update({f"force_{d}": self.last_force[k] for k, d in enumerate("xyz")})
-        out.update({f"actuator_displacement_{d}": (sensed @ middle[:n])[k] for k, d in enumerate("xy")})
-        out.update({f"actuator_velocity_{d}": (sensed @ middle[n:])[k] for k, d in enumerate("xy")})
+        out.update({f"actuator_displacement_{d}": displacement[k] for k, d in enumerate("xy")})
+        out.update({f"actuator_velocity_{d}": sensed_velocity[k] for k, d in enumerate("xy")})
         out["chip_thickness"] = self.last_chip
         out["chatter_indicator"] = chatter_indicator(np.array(self.history[-(self.window + self.period):]),
                                                      self.period, self.window)

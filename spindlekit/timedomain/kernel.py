@@ -5,17 +5,26 @@ steps. It is written in plain loops so that the same source runs compiled
 (:data:`step_milling`) or as pure Python (``step_milling.py_func``, the
 baseline of ``benchmarks/simulate.py``).
 
+The state ``x_n`` of the linear structure is kept in the basis of
+:mod:`spindlekit.timedomain.state_basis` (``[q, q'] = T x``; the identity
+for the dense update), in which the update matrices ``Phi`` and
+``Phi_half`` are block diagonal: row ``s`` has its entries in columns
+``row_lo[s] .. row_hi[s] - 1`` only, so that a step costs O(states x points)
+instead of O(states^2). With the range ``0 .. n_states`` on every row the
+loops are those of the dense update, operation for operation. The point
+rows ``pd``, ``pv`` and the input matrices ``Gamma`` are in the same basis.
+
 Order of operations in step ``n`` (time ``t_n = n dt``, one step = one
-angular bin of ``2 pi / steps_per_revolution``), with the state ``x_n`` of the
-linear structure (``[q, q']``) and the point forces ``f_{n-1}`` of the
-previous step (zero before the first):
+angular bin of ``2 pi / steps_per_revolution``), with the state ``x_n`` and
+the point forces ``f_{n-1}`` of the previous step (zero before the first):
 
 1. record the tool-tip displacement and velocity and the other points'
    displacements of ``x_n`` (``Pd x_n``, ``Pv x_n``; point 0..2: tool tip x,
    y, z, then bearings, actuator channels, output ports);
 2. predict the mid-step state ``x_m = Phi_half x_n + Gamma_half f_{n-1}``
    and take the point displacements ``u = Pd x_m`` and velocities
-   ``v = Pv x_m`` from it (stop if they are not finite);
+   ``v = Pv x_m`` from it (stop if they are not finite; the velocities only
+   where they are read: the tool tip and the controllers' sensors);
 3. cutting forces: the slice width ramps as ``min(1, (n + 1) / ramp_steps)``;
    for every tooth ``j`` and axial slice ``k`` the immersion bin
    ``(n + tooth_bin[j] - slice_lag[k]) mod steps_per_revolution``; in the
@@ -61,7 +70,7 @@ import numpy as np
 
 
 def _step_milling(
-    n_steps, phi, gamma_in, phi_half, gamma_half, pd, pv, state,
+    n_steps, phi, gamma_in, phi_half, gamma_half, pd, pv, row_lo, row_hi, state,
     tooth_bin, slice_lag, runout, cut_mask, sin_phi, cos_phi,
     sin_kappa, cos_kappa, slice_width, ramp_steps, coefficients, force_exponent, process_damping, feed_per_step, surface,
     bearing_point, bearing_balls, bearing_cos_alpha, bearing_cb, bearing_delta0, bearing_klin,
@@ -94,6 +103,15 @@ def _step_milling(
     new_state = np.zeros(n_states)
     new_zc = np.zeros(n_zc)
     two_pi = 2.0 * math.pi
+    # the velocities read: the tool tip's (process damping, recorded) and the controllers' sensors
+    sensed = np.zeros(n_points, dtype=np.bool_)
+    for p in range(min(3, n_points)):
+        sensed[p] = True
+    for c in range(control_point.shape[0]):
+        sensed[control_point[c]] = True
+    dense = True  # one block: the loops of the dense update
+    for s in range(n_states):
+        dense = dense and row_lo[s] == 0 and row_hi[s] == n_states
     for i in range(n_steps):
         n = first_step + i
         # the state at t_n is recorded; the forces act at the predicted mid-step state
@@ -112,8 +130,12 @@ def _step_milling(
             out_u[i, p] = su
         for s in range(n_states):
             acc = 0.0
-            for r in range(n_states):
-                acc += phi_half[s, r] * state[r]
+            if dense:
+                for r in range(n_states):
+                    acc += phi_half[s, r] * state[r]
+            else:
+                for r in range(row_lo[s], row_hi[s]):
+                    acc += phi_half[s, r] * state[r]
             for p in range(n_points):
                 acc += gamma_half[s, p] * f_previous[p]
             middle[s] = acc
@@ -122,7 +144,9 @@ def _step_milling(
             sv = 0.0
             for s in range(n_states):
                 su += pd[p, s] * middle[s]
-                sv += pv[p, s] * middle[s]
+            if sensed[p]:
+                for s in range(n_states):
+                    sv += pv[p, s] * middle[s]
             u[p] = su
             v[p] = sv
             f[p] = 0.0
@@ -210,8 +234,12 @@ def _step_milling(
         # exact zero-order-hold update of the linear structure
         for s in range(n_states):
             acc = 0.0
-            for r in range(n_states):
-                acc += phi[s, r] * state[r]
+            if dense:
+                for r in range(n_states):
+                    acc += phi[s, r] * state[r]
+            else:
+                for r in range(row_lo[s], row_hi[s]):
+                    acc += phi[s, r] * state[r]
             for p in range(n_points):
                 acc += gamma_in[s, p] * f[p]
             new_state[s] = acc
@@ -224,4 +252,4 @@ def _step_milling(
 
 
 #: The compiled kernel; ``step_milling.py_func`` is the same code in pure Python.
-step_milling = numba.njit(cache=True, nogil=True)(_step_milling)
+step_milling = numba.njit(cache=True, nogil=True, fastmath={"reassoc", "contract"})(_step_milling)

@@ -79,6 +79,7 @@ from spindlekit import checks
 from spindlekit.errors import ParameterError
 from spindlekit.timedomain.chatter import MIN_PERIODS, ChatterAssessment, assess
 from spindlekit.timedomain.kernel import step_milling
+from spindlekit.timedomain.state_basis import discretised_update
 from spindlekit.timedomain.structure import (
     DIRECTIONS, LinearStructure, _Bearing, _Channel, output_rows, time_structure, zero_order_hold,
 )
@@ -347,7 +348,8 @@ class MillingProblem:
         def advance(first: int, count: int) -> int:
             rows = slice(first, first + count)
             return kernel(
-                count, a["phi"], a["gamma"], a["phi_half"], a["gamma_half"], a["pd"], a["pv"], state,
+                count, a["phi"], a["gamma"], a["phi_half"], a["gamma_half"], a["pd"], a["pv"], a["row_lo"],
+                a["row_hi"], state,
                 self.grid.tooth_bin, self.grid.slice_lag, self.grid.runout, self.grid.cut_mask, self.grid.sin_phi,
                 self.grid.cos_phi, a["sin_kappa"], a["cos_kappa"], self.grid.slice_width, self.ramp_steps,
                 a["coefficients"], a["force_exponent"], a["process_damping"], self.grid.feed_per_step, out["surface"],
@@ -446,8 +448,15 @@ def prepare(
     fmax: float = 15e3,
     window: float = 0.5,
     entry_revolutions: float | None = None,
+    state_update: str = "auto",
 ) -> MillingProblem:
-    """Discretise a cut for the kernel (the parameters are those of :func:`milling`)."""
+    """Discretise a cut for the kernel (the parameters are those of :func:`milling`).
+
+    ``state_update="auto"`` advances the structure in its block-diagonal
+    (modal) basis where that is exact to round-off, at a cost per step
+    linear in the modes (:mod:`spindlekit.timedomain.state_basis`);
+    ``"dense"`` keeps the dense zero-order-hold update (the reference).
+    """
     owner = "simulate.milling"
     if speed_rpm is not None or axial_depth is not None:
         process = process.replace(**({} if speed_rpm is None else {"speed_rpm": speed_rpm}),
@@ -478,9 +487,7 @@ def prepare(
                              f"(the last {window:g} of {revolutions:g} revolutions); shorten it or simulate longer")
     ramp_steps = max(1, int(round(entry_revolutions * steps_per_revolution)))
 
-    phi, gamma = zero_order_hold(linear, dt)
-    phi_half, gamma_half = zero_order_hold(linear, dt / 2)
-    pd, pv = output_rows(linear)
+    update, _ = discretised_update(linear, dt, state_update)
     tool = process.tool
     spin = 2 * math.pi * speed / 60.0
     bearings, channels = linear.bearings, linear.channels
@@ -494,7 +501,7 @@ def prepare(
         m = ad.shape[0]
         control_ad[c, :m, :m], control_bd[c, :m], control_c[c, :m], control_d[c] = ad, bd, cc[0], dd[0]
     arrays = {
-        "phi": phi, "gamma": gamma, "phi_half": phi_half, "gamma_half": gamma_half, "pd": pd, "pv": pv,
+        **update,
         "sin_kappa": math.sin(tool.lead_angle), "cos_kappa": math.cos(tool.lead_angle),
         "coefficients": np.array([process.tangential_coefficient, process.radial_coefficient,
                                   process.axial_coefficient, process.tangential_edge, process.radial_edge,

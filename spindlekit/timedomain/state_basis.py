@@ -1,0 +1,243 @@
+"""A block-diagonal form of the structure's state update: a time step that costs O(modes), not O(modes^2).
+
+The linear structure ``q'' + C q' + K q = P^T f`` has the state matrix
+``A = [[0, I], [-K, -C]]``; its zero-order hold ``x_{n+1} = Phi x_n + Gamma f_n``
+is dense. In a basis of real invariant subspaces of ``A``, ``x = T z``,
+the update ``z_{n+1} = (T^-1 Phi T) z_n + (T^-1 Gamma) f_n`` is block
+diagonal: a 2 x 2 block per complex pair of eigenvalues (a damped mode), a
+1 x 1 block per real eigenvalue (an overdamped one), a larger block for a
+cluster of (nearly) repeated eigenvalues (the x and y modes of an isotropic
+spindle at rest). The point rows become ``P_d T`` and ``P_v T``.
+
+- A structure whose ``K`` and ``C`` are diagonal (a modal model) is
+  decoupled already: the basis is the permutation to ``(q_r, q_r')`` pairs,
+  exact.
+- Otherwise (gyroscopic ``C``, circulatory ``K``: a non-normal ``A``) the
+  basis comes from the complex eigen-decomposition of ``A``, scaled to the
+  state ``(q, q' / w_s)`` with ``w_s`` the geometric mean of the natural
+  frequencies so that positions and velocities weigh alike. Eigenvalues
+  within :data:`CLUSTER` (relative) of each other are treated as one
+  cluster, whose invariant subspace is found by inverse subspace iteration.
+- The block form is used when it is exact to round-off, checked on the
+  matrices it replaces: the condition number of the scaled basis at most
+  :data:`CONDITION_LIMIT` and the entries of ``T^-1 Phi T`` outside the
+  blocks at most :data:`RESIDUAL_LIMIT` times its largest entry (those
+  entries are dropped). Otherwise (a defective or nearly defective ``A``,
+  e.g. at a critical speed of a circulatory rotor) the dense update is
+  kept: :func:`dense_basis`, the identity with one block.
+
+The kernel reads the blocks as a column range per row (``row_lo``,
+``row_hi``): the dense update is the range ``0 .. 2n`` on every row, the
+very loops of the dense kernel.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+
+from spindlekit.timedomain.structure import LinearStructure, output_rows, zero_order_hold
+
+logger = logging.getLogger(__name__)
+
+#: Largest condition number of the scaled basis accepted for the block form.
+CONDITION_LIMIT = 1.0e8
+#: Largest entry of ``T^-1 Phi T`` outside the blocks, relative to its largest entry, accepted (and dropped).
+RESIDUAL_LIMIT = 1.0e-10
+#: Eigenvalues closer than this (relative to their modulus) form one cluster (one block).
+CLUSTER = 1.0e-6
+#: Inverse subspace iterations per cluster (the eigenvectors of ``numpy.linalg.eig`` are the start).
+ITERATIONS = 2
+
+
+@dataclass(frozen=True)
+class StateBasis:
+    """A basis ``x = T z`` of the state ``x = (q, q')`` in which the update is block diagonal.
+
+    Attributes
+    ----------
+    transform, inverse
+        ``T`` and ``T^-1``, ``(2n, 2n)``.
+    bounds
+        Block boundaries ``0 = b_0 < b_1 < ... = 2n``.
+    kind
+        ``"decoupled"`` (a permutation), ``"modal"`` (from the eigen-decomposition) or ``"dense"``.
+    """
+
+    transform: np.ndarray
+    inverse: np.ndarray
+    bounds: np.ndarray
+    kind: str
+
+    @property
+    def size(self) -> int:
+        return self.transform.shape[0]
+
+    def mask(self) -> np.ndarray:
+        """``(2n, 2n)`` boolean: entries inside the blocks."""
+        block = np.zeros(self.size, dtype=int)
+        for k in range(self.bounds.size - 1):
+            block[self.bounds[k]:self.bounds[k + 1]] = k
+        return block[:, None] == block[None, :]
+
+    def row_ranges(self) -> tuple[np.ndarray, np.ndarray]:
+        """First and one-past-last column of each row's block (the kernel's loop bounds)."""
+        lo = np.empty(self.size, dtype=np.int64)
+        hi = np.empty(self.size, dtype=np.int64)
+        for k in range(self.bounds.size - 1):
+            lo[self.bounds[k]:self.bounds[k + 1]] = self.bounds[k]
+            hi[self.bounds[k]:self.bounds[k + 1]] = self.bounds[k + 1]
+        return lo, hi
+
+
+def dense_basis(size: int) -> StateBasis:
+    """The identity: the dense update, one block."""
+    eye = np.eye(size)
+    return StateBasis(eye, eye, np.array([0, size], dtype=np.int64) if size else np.zeros(1, dtype=np.int64), "dense")
+
+
+def state_matrix(stiffness: np.ndarray, damping: np.ndarray) -> np.ndarray:
+    """``A = [[0, I], [-K, -C]]`` of the mass-normalised structure."""
+    n = stiffness.shape[0]
+    return np.block([[np.zeros((n, n)), np.eye(n)], [-stiffness, -damping]])
+
+
+def state_basis(stiffness: np.ndarray, damping: np.ndarray) -> StateBasis:
+    """The block-diagonalising basis of ``A = [[0, I], [-K, -C]]``, or the dense one where none is well conditioned.
+
+    The off-block check on the discretised update is :func:`block_form`'s.
+    """
+    stiffness = np.asarray(stiffness, dtype=float)
+    damping = np.asarray(damping, dtype=float)
+    n = stiffness.shape[0]
+    if n == 0:
+        return dense_basis(0)
+    if _is_diagonal(stiffness) and _is_diagonal(damping):
+        perm = np.empty(2 * n, dtype=np.int64)
+        perm[0::2], perm[1::2] = np.arange(n), n + np.arange(n)
+        transform = np.eye(2 * n)[:, perm]
+        return StateBasis(transform, transform.T.copy(), np.arange(0, 2 * n + 1, 2, dtype=np.int64), "decoupled")
+    if not (np.all(np.isfinite(stiffness)) and np.all(np.isfinite(damping))):
+        return dense_basis(2 * n)
+    diagonal = np.diag(stiffness)
+    scale = float(np.exp(np.mean(np.log(diagonal)))) ** 0.5 if np.all(diagonal > 0) else 1.0
+    # the scaled state (q, q' / w_s): A_s = S^-1 A S with S = diag(I, w_s I)
+    a = state_matrix(stiffness / scale, damping)
+    a[:n, n:] *= scale
+    values, vectors = np.linalg.eig(a)
+    columns, bounds = [], [0]
+    for members, complex_pair in _clusters(values):
+        block = _invariant_subspace(a, values, vectors, members, complex_pair)
+        columns.append(block)
+        bounds.append(bounds[-1] + block.shape[1])
+    scaled = np.hstack(columns)
+    if scaled.shape[1] != 2 * n:
+        return dense_basis(2 * n)
+    condition = np.linalg.cond(scaled)
+    if not np.isfinite(condition) or condition > CONDITION_LIMIT:
+        logger.info("state basis: condition number %.3g of the eigenvectors exceeds %.0e; the dense update is kept",
+                    condition, CONDITION_LIMIT)
+        return dense_basis(2 * n)
+    stretch = np.concatenate([np.ones(n), np.full(n, scale)])
+    transform = stretch[:, None] * scaled
+    inverse = np.linalg.inv(scaled) / stretch[None, :]
+    return StateBasis(transform, inverse, np.array(bounds, dtype=np.int64), "modal")
+
+
+def block_form(basis: StateBasis, phi: np.ndarray, gamma: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """``(T^-1 Phi T, T^-1 Gamma)`` with the off-block entries dropped, or ``None`` if they are not round-off."""
+    if basis.kind == "dense":
+        return phi, gamma
+    if basis.kind == "decoupled":
+        # a permutation: no arithmetic, the off-block entries are exact zeros
+        perm = np.argmax(basis.transform, axis=0)
+        return np.ascontiguousarray(phi[np.ix_(perm, perm)]), np.ascontiguousarray(gamma[perm])
+    blocks = basis.inverse @ phi @ basis.transform
+    mask = basis.mask()
+    largest = np.abs(blocks).max()
+    residual = np.abs(blocks[~mask]).max(initial=0.0) / largest if largest > 0 else 0.0
+    if not residual <= RESIDUAL_LIMIT:
+        logger.info("state basis: off-block residual %.3g of the update exceeds %.0e; the dense update is kept",
+                    residual, RESIDUAL_LIMIT)
+        return None
+    blocks[~mask] = 0.0
+    return np.ascontiguousarray(blocks), np.ascontiguousarray(basis.inverse @ gamma)
+
+
+def _is_diagonal(a: np.ndarray) -> bool:
+    return not np.any(a - np.diag(np.diag(a)))
+
+
+def _clusters(values: np.ndarray) -> list[tuple[np.ndarray, bool]]:
+    """Indices of the eigenvalues with Im >= 0, grouped where they (nearly) coincide (real ones apart), and
+    whether the group is of complex eigenvalues."""
+    scale = max(float(np.abs(values).max()), 1.0)
+    real = np.abs(values.imag) <= 1e-12 * scale
+    upper = np.nonzero((values.imag > 0) & ~real)[0]
+    groups = []
+    for kind, complex_pair in ((upper, True), (np.nonzero(real)[0], False)):
+        order = kind[np.lexsort((values[kind].real, values[kind].imag))]
+        current: list[int] = []
+        for i in order:
+            if current and abs(values[i] - values[current[-1]]) > CLUSTER * max(abs(values[i]), 1.0):
+                groups.append((np.array(current), complex_pair))
+                current = []
+            current.append(int(i))
+        if current:
+            groups.append((np.array(current), complex_pair))
+    return groups
+
+
+def _invariant_subspace(a: np.ndarray, values: np.ndarray, vectors: np.ndarray, members: np.ndarray,
+                        complex_pair: bool) -> np.ndarray:
+    """An orthonormal real basis of the invariant subspace of a cluster (with the conjugates of complex members)."""
+    start = vectors[:, members]
+    if members.size > 1:
+        # a (nearly) repeated eigenvalue: eig's vectors may be nearly parallel; inverse subspace iteration
+        # from them converges to the whole invariant subspace of the cluster
+        center = values[members].mean()
+        shift = center + 1e-10 * max(abs(center), 1.0)
+        shifted = a - shift * np.eye(a.shape[0])
+        for _ in range(ITERATIONS):
+            start = np.linalg.qr(np.linalg.solve(shifted, start))[0]
+    real_parts = np.hstack([start.real, start.imag]) if complex_pair else start.real
+    return np.linalg.qr(real_parts)[0]
+
+
+#: The state-update forms :func:`discretised_update` builds.
+UPDATES = ("auto", "dense")
+
+
+def discretised_update(structure: LinearStructure, dt: float, update: str = "auto",
+                       basis: StateBasis | None = None) -> tuple[dict[str, np.ndarray], StateBasis]:
+    """The kernel's update arrays over ``dt`` and ``dt / 2`` in the block-diagonal basis, and the basis.
+
+    ``update="auto"`` uses the block form where it is exact to round-off
+    (else the dense update), ``"dense"`` the dense update. A ``basis``
+    computed before for the same ``K`` and ``C`` is reused. The arrays are
+    ``phi``, ``gamma``, ``phi_half``, ``gamma_half``, ``pd``, ``pv``,
+    ``row_lo``, ``row_hi`` and ``transform`` (``T``: the state is ``T x``).
+    """
+    if update not in UPDATES:
+        raise ValueError(f"simulate: parameter 'state_update' must be one of {UPDATES}, got {update!r}")
+    phi, gamma = zero_order_hold(structure, dt)
+    phi_half, gamma_half = zero_order_hold(structure, dt / 2)
+    pd, pv = output_rows(structure)
+    size = phi.shape[0]
+    if update == "dense":
+        basis = dense_basis(size)
+    elif basis is None:
+        basis = state_basis(structure.K, structure.C)
+    full, half = block_form(basis, phi, gamma), block_form(basis, phi_half, gamma_half)
+    if full is None or half is None:
+        basis = dense_basis(size)
+        full, half = (phi, gamma), (phi_half, gamma_half)
+    lo, hi = basis.row_ranges()
+    arrays = {
+        "phi": full[0], "gamma": full[1], "phi_half": half[0], "gamma_half": half[1],
+        "pd": np.ascontiguousarray(pd @ basis.transform), "pv": np.ascontiguousarray(pv @ basis.transform),
+        "row_lo": lo, "row_hi": hi, "transform": basis.transform,
+    }
+    return arrays, basis
