@@ -34,6 +34,7 @@ import numpy as np
 from spindlekit.errors import NotFoundError, ParameterError, ParameterTypeError, UnsupportedError
 from spindlekit.results.modal import ModalModel
 from spindlekit.timedomain import simulation as simulate
+from spindlekit.timedomain.state_basis import state_basis
 
 if TYPE_CHECKING:  # pragma: no cover
     from spindlekit.components import CuttingProcess
@@ -363,6 +364,9 @@ def cutting_interface(structure, process: "CuttingProcess", *, steps_per_revolut
         face.metadata["gyroscopic"] = np.asarray(gyroscopic, dtype=float).tolist()
         face.metadata["circulatory"] = circulatory.tolist()
         moving = list(range(len(points)))
+    # the basis in which the C model's state update is block diagonal (refined there when the structure changes)
+    basis = state_basis(linear.K, linear.C)
+    face.block("R", "BASIS", list(basis.transform.ravel()))
     offset = face.block("R", "SHAPE", list(linear.P.ravel()))
     for p in moving:
         for r in range(n):
@@ -419,6 +423,7 @@ def cutting_interface(structure, process: "CuttingProcess", *, steps_per_revolut
         "N_DOFS": n, "N_POINTS": len(points), "N_BEARINGS": nb, "N_CONTROL": nc, "TEETH": teeth,
         "STRUCTURE_REDUCED": int(kind == "reduced"), "SENSOR_POINT_X": sensor_x, "SENSOR_POINT_Y": sensor_y,
         "BEARING_POINT": [b.point for b in bearings], "CONTROL_POINT": [ch.point for ch in channels],
+        "N_BLOCKS": basis.bounds.size - 1, "BLOCK_BOUNDS": [int(b) for b in basis.bounds],
     })
     # no direct feedthrough: the outputs are those of the last internal step boundary (the actuator-point
     # prediction from the state and the forces held over the last step), so an input set at a communication

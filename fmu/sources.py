@@ -4,11 +4,12 @@ Only ``model.h`` is generated per export: the model's dimensions, the
 offsets of its value blocks, the variable table (value reference, type,
 causality, variability, bounds, name) and the start values, written as
 exact (round-trip) decimal literals. The arithmetic lives in the package's
-hand-written sources (``cutting_model.c``, ``pd_controller.c``), which
-mirror :mod:`spindlekit.milling_kernel` operation by operation: that order
-is what makes the FMU agree with the native simulation to round-off, and a
-symbolic code generator, which reorders sums and products canonically,
-would not keep it. The FMI headers are those the installed fmpy ships.
+hand-written sources (``cutting_model.c``, ``state_basis.c``,
+``pd_controller.c``), which follow :mod:`spindlekit.timedomain.kernel` step
+for step (the state update in the same block-diagonal basis,
+:mod:`spindlekit.timedomain.state_basis`), so that the FMU agrees with the
+native simulation to round-off. The FMI headers are those the installed
+fmpy ships.
 """
 
 from __future__ import annotations
@@ -22,11 +23,11 @@ from spindlekit.fmu.interface import ModelInterface, Variable
 
 #: The package's C sources of each model (model core first), compiled with the FMI wrapper of the version.
 MODEL_SOURCES = {
-    "cutting": ["cutting_model.c", "matrix_exponential.c", "fmu_variables.c"],
+    "cutting": ["cutting_model.c", "matrix_exponential.c", "state_basis.c", "fmu_variables.c"],
     "controller": ["pd_controller.c", "fmu_variables.c"],
 }
 HEADERS = {
-    "cutting": ["fmu_core.h", "fmu_variables.h", "matrix_exponential.h"],
+    "cutting": ["fmu_core.h", "fmu_variables.h", "matrix_exponential.h", "state_basis.h"],
     "controller": ["fmu_core.h", "fmu_variables.h"],
 }
 WRAPPERS = {"2.0": "fmi2_cosimulation.c", "3.0": "fmi3_cosimulation.c"}

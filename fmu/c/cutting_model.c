@@ -1,8 +1,8 @@
 /* The closed-loop milling model of spindlekit as an FMU core.
  *
- * The arithmetic mirrors spindlekit/milling_kernel.py operation by operation
- * (same order of the sums and products, double precision), so that the FMU
- * and spindlekit.simulate.milling agree to round-off:
+ * The arithmetic is that of spindlekit/timedomain/kernel.py (double precision; the
+ * sums may run in another order), so that the FMU and spindlekit.simulate.milling
+ * agree to round-off:
  *
  *   step n (one angular bin of 2 pi / steps_per_revolution of the cutter):
  *   1. the mid-step state x_m = Phi_half x_n + Gamma_half f_{n-1} and the point
@@ -14,6 +14,12 @@
  *   4. the internal controllers (PD, optionally with a low-pass on the derivative);
  *   5. the held external (actuator) forces;
  *   6. x_{n+1} = Phi x_n + Gamma f_n, the exact zero-order hold.
+ *
+ * The state is kept in the block-diagonal basis of spindlekit.timedomain.state_basis (state_basis.h):
+ * x = T z, with T^-1 Phi T block diagonal (a 2 x 2 block per damped mode), so that a step costs
+ * O(states x points). The basis computed at export is the start; when the structure changes (a
+ * tunable parameter, the speed through the gyroscopic terms) it is refined by inverse subspace
+ * iteration, and where no basis makes the update block diagonal to round-off the dense update is used.
  *
  * The step is an angle increment: its duration dt = 60 / (speed steps_per_revolution)
  * follows the spindle_speed input, and the surface memory (indexed by angle bin)
@@ -32,6 +38,7 @@
 #include "fmu_core.h"
 #include "fmu_variables.h"
 #include "matrix_exponential.h"
+#include "state_basis.h"
 #define MODEL_TABLES
 #include "model.h"
 
@@ -88,6 +95,18 @@ struct Core {
     double augmented[NA * NA], exponential[NA * NA];
     double *work;
     int *pivot;
+
+    /* the basis of the state (x = T z; the identity for the dense update) and the update in it */
+    int dense, have_basis;
+    int row_lo[NS], row_hi[NS];
+    double basis[NS * NS], basis_inverse[NS * NS];
+    double phi_z[NS * NS], phi_half_z[NS * NS];     /* row-major, zero outside the blocks */
+    double gamma_z[NS * NP], gamma_half_z[NS * NP]; /* column-major (s fastest) */
+    double rows_d[NS * NP], rows_v[NS * NP];        /* point rows in the basis, transposed: [s * NP + p] */
+    /* the point rows of the predicted mid-step state, u_m = mid_d z + mid_force_d f_prev (likewise v) */
+    double mid_d[NS * NP], mid_v[NS * NP], mid_force_d[NP * NP], mid_force_v[NP * NP];
+    double basis_scale;
+    double *basis_work, *complex_work;
     double control_ad[DIM(N_CONTROL)], control_bd[DIM(N_CONTROL)][2], control_c[DIM(N_CONTROL)];
     double control_d[DIM(N_CONTROL)][2];
     double process_damping, cage_step[DIM(N_BEARINGS)];
@@ -98,6 +117,8 @@ struct Core {
     double state[NS], previous_force[NP], control_state[DIM(N_CONTROL)];
     double last_force[3], last_chip;
 };
+
+static void middle_rows(Core *c);
 
 static void log_message(Core *c, CoreStatus status, const char *message) {
     if (c->env.log && (status != CORE_OK || c->env.debug)) c->env.log(c->env.env, status, message);
@@ -134,13 +155,17 @@ Core *core_instantiate(const CoreEnvironment *environment) {
     c->env = *environment;
     c->work = c->env.allocate(c->env.env, MATRIX_EXPONENTIAL_WORK(NA), sizeof(double));
     c->pivot = c->env.allocate(c->env.env, NA, sizeof(int));
-    if (!c->work || !c->pivot) {
-        if (c->work) c->env.release(c->env.env, c->work);
-        if (c->pivot) c->env.release(c->env.env, c->pivot);
+    c->basis_work = c->env.allocate(c->env.env, STATE_BASIS_WORK(NS), sizeof(double));
+    c->complex_work = c->env.allocate(c->env.env, STATE_BASIS_COMPLEX_WORK(NS), sizeof(double));
+    if (!c->work || !c->pivot || !c->basis_work || !c->complex_work) {
+        void *blocks[] = {c->work, c->pivot, c->basis_work, c->complex_work};
+        for (size_t k = 0; k < sizeof(blocks) / sizeof(blocks[0]); k++)
+            if (blocks[k]) c->env.release(c->env.env, blocks[k]);
         c->env.release(c->env.env, c);
         return NULL;
     }
     load_start_values(c);
+    c->have_basis = 0;
     c->mode = MODE_INSTANTIATED;
     return c;
 }
@@ -150,12 +175,15 @@ void core_free(Core *c) {
     release_grid(c);
     c->env.release(c->env.env, c->work);
     c->env.release(c->env.env, c->pivot);
+    c->env.release(c->env.env, c->basis_work);
+    c->env.release(c->env.env, c->complex_work);
     c->env.release(c->env.env, c);
 }
 
 CoreStatus core_reset(Core *c) {
     release_grid(c);
     load_start_values(c);
+    c->have_basis = 0;
     c->mode = MODE_INSTANTIATED;
     c->time = c->start_time = 0.0;
     return CORE_OK;
@@ -279,6 +307,111 @@ static CoreStatus build_grid(Core *c) {
     return CORE_OK;
 }
 
+/* x = T z of the current basis. */
+static void to_physical(const Core *c, const double *z, double *x) {
+    for (int i = 0; i < NS; i++) {
+        double acc = 0.0;
+        for (int j = 0; j < NS; j++) acc += c->basis[i * NS + j] * z[j];
+        x[i] = acc;
+    }
+}
+
+static void use_dense(Core *c) {
+    c->dense = 1;
+    memset(c->basis, 0, sizeof(c->basis));
+    memset(c->basis_inverse, 0, sizeof(c->basis_inverse));
+    for (int s = 0; s < NS; s++) {
+        c->basis[s * NS + s] = c->basis_inverse[s * NS + s] = 1.0;
+        c->row_lo[s] = 0;
+        c->row_hi[s] = NS;
+    }
+}
+
+static void load_export_basis(Core *c) {
+    memcpy(c->basis, c->real + R_BASIS, sizeof(c->basis));
+    for (int b = 0; b < N_BLOCKS; b++)
+        for (int s = BLOCK_BOUNDS[b]; s < BLOCK_BOUNDS[b + 1]; s++) {
+            c->row_lo[s] = BLOCK_BOUNDS[b];
+            c->row_hi[s] = BLOCK_BOUNDS[b + 1];
+        }
+    c->have_basis = N_BLOCKS > 1;
+}
+
+/* The update in the present basis if it is block diagonal to round-off (the criterion of state_basis.py). */
+static int try_blocks(Core *c) {
+    if (basis_invert(NS, c->basis, c->basis_inverse, c->basis_work, c->pivot) != 0) return -1;
+    if (!(basis_condition(NS, c->basis, c->basis_inverse, c->basis_scale) <= STATE_BASIS_CONDITION_LIMIT)) return -1;
+    const double full = basis_block_form(NS, c->basis_inverse, c->phi, c->basis, c->row_lo, c->row_hi, c->phi_z,
+                                         c->basis_work);
+    const double half = basis_block_form(NS, c->basis_inverse, c->phi_half, c->basis, c->row_lo, c->row_hi,
+                                         c->phi_half_z, c->basis_work);
+    if (!(full <= STATE_BASIS_RESIDUAL_LIMIT && half <= STATE_BASIS_RESIDUAL_LIMIT)) return -1;
+    for (int p = 0; p < NP; p++)
+        for (int s = 0; s < NS; s++) {
+            double g = 0.0, gh = 0.0;
+            for (int q = 0; q < NS; q++) {
+                g += c->basis_inverse[s * NS + q] * c->gamma[p * NS + q];
+                gh += c->basis_inverse[s * NS + q] * c->gamma_half[p * NS + q];
+            }
+            c->gamma_z[p * NS + s] = g;
+            c->gamma_half_z[p * NS + s] = gh;
+        }
+    c->dense = 0;
+    return 0;
+}
+
+/* The block-diagonal basis of the present structure, or the dense update (the basis is the identity). */
+static void choose_basis(Core *c) {
+    const int n = N_DOFS;
+    double log_sum = 0.0;
+    int positive = 1;
+    for (int i = 0; i < n; i++) {
+        if (c->stiffness[i * n + i] > 0.0) log_sum += log(c->stiffness[i * n + i]);
+        else positive = 0;
+    }
+    c->basis_scale = positive && n > 0 ? sqrt(exp(log_sum / n)) : 1.0;
+    if (!c->have_basis) load_export_basis(c);
+    int done = c->have_basis && try_blocks(c) == 0;
+    if (!done && c->have_basis) {
+        /* the structure changed: refine the basis from the present one */
+        double *a = c->augmented; /* the state matrix, row-major NS x NS (the augmented matrix is free now) */
+        memset(a, 0, sizeof(double) * NS * NS);
+        for (int i = 0; i < n; i++) {
+            a[i * NS + n + i] = 1.0;
+            for (int j = 0; j < n; j++) {
+                a[(n + i) * NS + j] = -c->stiffness[i * n + j];
+                a[(n + i) * NS + n + j] = -c->damping[i * n + j];
+            }
+        }
+        /* two sweeps: the second shifts by the eigenvalues of the first's blocks (about 1e-11 after a speed
+         * change of 8 % on the reference spindle, against 5e-9 for one sweep) */
+        for (int sweep = 0; sweep < 2 && !done; sweep++) {
+            if (basis_refine(NS, a, c->basis, BLOCK_BOUNDS, N_BLOCKS, c->basis_scale, c->basis_work,
+                             c->complex_work, c->pivot) != 0)
+                break;
+            done = try_blocks(c) == 0;
+        }
+    }
+    if (!done) {
+        use_dense(c);
+        c->have_basis = 0; /* start again from the export basis at the next change */
+    }
+    log_message(c, CORE_OK, c->dense ? "state update: dense (no basis makes it block diagonal to round-off)"
+                                     : "state update: block diagonal in the modal basis");
+    /* the point rows in the basis: u = P q = [P 0] T z, v = [0 P] T z */
+    for (int s = 0; s < NS; s++)
+        for (int p = 0; p < NP; p++) {
+            double d = 0.0, v = 0.0;
+            for (int q = 0; q < n; q++) {
+                d += c->shape[p * n + q] * c->basis[q * NS + s];
+                v += c->shape[p * n + q] * c->basis[(n + q) * NS + s];
+            }
+            c->rows_d[s * NP + p] = d;
+            c->rows_v[s * NP + p] = v;
+        }
+    middle_rows(c);
+}
+
 /* The structure (K, C, P) at the current speed and its zero-order holds over dt and dt / 2;
  * the controllers' zero-order holds; the speed-dependent coefficients. */
 static CoreStatus discretise(Core *c) {
@@ -327,6 +460,17 @@ static CoreStatus discretise(Core *c) {
             for (int p = 0; p < NP; p++) out_gamma[which][p * NS + s] = c->exponential[s * NA + NS + p];
         }
     }
+    {
+        /* the state carries over into the basis of the new structure */
+        double physical[NS];
+        to_physical(c, c->state, physical);
+        choose_basis(c);
+        for (int s = 0; s < NS; s++) {
+            double acc = 0.0;
+            for (int q = 0; q < NS; q++) acc += c->basis_inverse[s * NS + q] * physical[q];
+            c->state[s] = acc;
+        }
+    }
 #if N_CONTROL > 0
     for (int k = 0; k < N_CONTROL; k++) {
         const double kp = r[R_PROPORTIONAL + k], kd = r[R_DERIVATIVE + k], cutoff = r[R_DERIVATIVE_CUTOFF + k];
@@ -369,12 +513,51 @@ static CoreStatus discretise(Core *c) {
     return CORE_OK;
 }
 
+/* Displacements u and velocities v of the first m points in the state x of the current basis. */
+static void point_values(const Core *c, const double *x, int m, double *u, double *v) {
+    for (int p = 0; p < m; p++) u[p] = v[p] = 0.0;
+    if (c->dense) {
+        for (int p = 0; p < m; p++) {
+            double su = 0.0, sv = 0.0;
+            for (int q = 0; q < N_DOFS; q++) {
+                su += c->shape[p * N_DOFS + q] * x[q];
+                sv += c->shape[p * N_DOFS + q] * x[N_DOFS + q];
+            }
+            u[p] = su;
+            v[p] = sv;
+        }
+        return;
+    }
+    /* all points in one pass, accumulated in locals: the sums of the points run side by side */
+    double su[NP], sv[NP];
+    for (int p = 0; p < NP; p++) su[p] = sv[p] = 0.0;
+    for (int s = 0; s < NS; s++) {
+        const double xs = x[s];
+        const double *rd = c->rows_d + s * NP, *rv = c->rows_v + s * NP;
+        for (int p = 0; p < NP; p++) {
+            su[p] += rd[p] * xs;
+            sv[p] += rv[p] * xs;
+        }
+    }
+    for (int p = 0; p < m; p++) {
+        u[p] = su[p];
+        v[p] = sv[p];
+    }
+}
+
 static void record_history(Core *c) {
     const int slot = (int)(c->n % c->history_length);
     double x = 0.0, y = 0.0;
-    for (int q = 0; q < N_DOFS; q++) {
-        x += c->shape[0 * N_DOFS + q] * c->state[q];
-        y += c->shape[1 * N_DOFS + q] * c->state[q];
+    if (c->dense) {
+        for (int q = 0; q < N_DOFS; q++) {
+            x += c->shape[0 * N_DOFS + q] * c->state[q];
+            y += c->shape[1 * N_DOFS + q] * c->state[q];
+        }
+    } else {
+        for (int s = 0; s < NS; s++) {
+            x += c->rows_d[s * NP + 0] * c->state[s];
+            y += c->rows_d[s * NP + 1] * c->state[s];
+        }
     }
     c->history[2 * slot] = x;
     c->history[2 * slot + 1] = y;
@@ -412,46 +595,116 @@ static double chatter_indicator(const Core *c) {
     return sqrt(num / (2.0 * den));
 }
 
-/* x_m = Phi_half x + Gamma_half f_prev, summed in the kernel's order for every row */
-static void predict_middle(const Core *c, double *middle) {
-    for (int s = 0; s < NS; s++) middle[s] = 0.0;
-    for (int q = 0; q < NS; q++) {
-        const double xq = c->state[q];
-        const double *column = c->phi_half + q * NS;
-        for (int s = 0; s < NS; s++) middle[s] += column[s] * xq;
+/* next = Phi x + Gamma f: the dense update, or the blocks in the basis */
+static void advance_state(const Core *c, const double *x, const double *phi, const double *phi_z,
+                          const double *gamma, const double *gamma_z, const double *force, double *next) {
+    if (c->dense) {
+        for (int s = 0; s < NS; s++) next[s] = 0.0;
+        for (int q = 0; q < NS; q++) {
+            const double xq = x[q];
+            const double *column = phi + q * NS;
+            for (int s = 0; s < NS; s++) next[s] += column[s] * xq;
+        }
+    } else {
+        for (int s = 0; s < NS; s++) {
+            const double *row = phi_z + s * NS;
+            const int lo = c->row_lo[s], hi = c->row_hi[s];
+            if (hi - lo == 2) { /* a damped mode: the usual block */
+                next[s] = row[lo] * x[lo] + row[lo + 1] * x[lo + 1];
+                continue;
+            }
+            double acc = 0.0;
+            for (int r = lo; r < hi; r++) acc += row[r] * x[r];
+            next[s] = acc;
+        }
+        gamma = gamma_z;
     }
     for (int p = 0; p < NP; p++) {
-        const double fp = c->previous_force[p];
-        const double *column = c->gamma_half + p * NS;
-        for (int s = 0; s < NS; s++) middle[s] += column[s] * fp;
+        const double fp = force[p];
+        const double *column = gamma + p * NS;
+        for (int s = 0; s < NS; s++) next[s] += column[s] * fp;
+    }
+}
+
+/* x_m = Phi_half x + Gamma_half f_prev */
+static void predict_middle(const Core *c, double *middle) {
+    advance_state(c, c->state, c->phi_half, c->phi_half_z, c->gamma_half, c->gamma_half_z, c->previous_force,
+                  middle);
+}
+
+/* The rows giving the points' displacements and velocities at the predicted mid-step state directly from the
+ * state and the previous forces (the mid-step state itself is not needed at every step). */
+static void middle_rows(Core *c) {
+    double unit[NS > NP ? NS : NP], zero[NS > NP ? NS : NP], column[NS];
+    memset(zero, 0, sizeof(zero));
+    for (int k = 0; k < NS + NP; k++) {
+        memset(unit, 0, sizeof(unit));
+        unit[k < NS ? k : k - NS] = 1.0;
+        if (k < NS)
+            advance_state(c, unit, c->phi_half, c->phi_half_z, c->gamma_half, c->gamma_half_z, zero, column);
+        else
+            advance_state(c, zero, c->phi_half, c->phi_half_z, c->gamma_half, c->gamma_half_z, unit, column);
+        for (int p = 0; p < NP; p++) {
+            double d = 0.0, v = 0.0;
+            for (int s = 0; s < NS; s++) {
+                d += c->rows_d[s * NP + p] * column[s];
+                v += c->rows_v[s * NP + p] * column[s];
+            }
+            if (k < NS) {
+                c->mid_d[k * NP + p] = d;
+                c->mid_v[k * NP + p] = v;
+            } else {
+                c->mid_force_d[(k - NS) * NP + p] = d;
+                c->mid_force_v[(k - NS) * NP + p] = v;
+            }
+        }
+    }
+}
+
+/* Displacements u and velocities v of all points at the predicted mid-step state. */
+static void middle_points(const Core *c, double *u, double *v) {
+    double su[NP], sv[NP];
+    for (int p = 0; p < NP; p++) su[p] = sv[p] = 0.0;
+    for (int s = 0; s < NS; s++) {
+        const double xs = c->state[s];
+        const double *rd = c->mid_d + s * NP, *rv = c->mid_v + s * NP;
+        for (int p = 0; p < NP; p++) {
+            su[p] += rd[p] * xs;
+            sv[p] += rv[p] * xs;
+        }
+    }
+    for (int q = 0; q < NP; q++) {
+        const double fq = c->previous_force[q];
+        const double *rd = c->mid_force_d + q * NP, *rv = c->mid_force_v + q * NP;
+        for (int p = 0; p < NP; p++) {
+            su[p] += rd[p] * fq;
+            sv[p] += rv[p] * fq;
+        }
+    }
+    for (int p = 0; p < NP; p++) {
+        u[p] = su[p];
+        v[p] = sv[p];
     }
 }
 
 static void update_outputs(Core *c) {
     double *r = c->real;
+    double u[NP], v[NP];
+    point_values(c, c->state, NP, u, v);
     for (int d = 0; d < 3; d++) {
-        double su = 0.0, sv = 0.0;
-        for (int q = 0; q < N_DOFS; q++) {
-            su += c->shape[d * N_DOFS + q] * c->state[q];
-            sv += c->shape[d * N_DOFS + q] * c->state[N_DOFS + q];
-        }
-        r[R_TOOL_TIP + d] = su;
-        r[R_TOOL_TIP_VELOCITY + d] = sv;
+        r[R_TOOL_TIP + d] = u[d];
+        r[R_TOOL_TIP_VELOCITY + d] = v[d];
         r[R_FORCE + d] = c->last_force[d];
     }
     r[R_CHIP_THICKNESS] = c->last_chip;
     r[R_CHATTER_INDICATOR] = chatter_indicator(c);
     double middle[NS];
     predict_middle(c, middle);
+    point_values(c, middle, NP, u, v);
     const int sensor[2] = {SENSOR_POINT_X, SENSOR_POINT_Y};
     for (int d = 0; d < 2; d++) {
-        double su = 0.0, sv = 0.0;
-        for (int q = 0; q < N_DOFS; q++) {
-            su += c->shape[sensor[d] * N_DOFS + q] * middle[q];
-            sv += c->shape[sensor[d] * N_DOFS + q] * middle[N_DOFS + q];
-        }
-        r[R_ACTUATOR_DISPLACEMENT + d] = su;
-        r[R_ACTUATOR_VELOCITY + d] = sv;
+        r[R_ACTUATOR_DISPLACEMENT + d] = u[sensor[d]];
+        r[R_ACTUATOR_VELOCITY + d] = v[sensor[d]];
     }
     c->integer[I_INTERNAL_STEPS] = c->n;
 }
@@ -466,6 +719,8 @@ CoreStatus core_exit_initialization(Core *c) {
     c->n = 0;
     c->segment_time = c->time;
     c->segment_step = 0;
+    use_dense(c); /* the state is zero in any basis; discretise chooses it */
+    c->have_basis = 0;
     memset(c->state, 0, sizeof(c->state));
     memset(c->previous_force, 0, sizeof(c->previous_force));
     memset(c->control_state, 0, sizeof(c->control_state));
@@ -486,18 +741,11 @@ static int take_step(Core *c) {
     const double *r = c->real;
     const long long n = c->n;
     const int bins = c->bins, slices = c->slices;
-    double middle[NS], u[NP], v[NP], f[NP], next[NS];
-    predict_middle(c, middle);
+    double u[NP], v[NP], f[NP], next[NS];
+    middle_points(c, u, v);
     for (int p = 0; p < NP; p++) {
-        double su = 0.0, sv = 0.0;
-        for (int q = 0; q < N_DOFS; q++) {
-            su += c->shape[p * N_DOFS + q] * middle[q];
-            sv += c->shape[p * N_DOFS + q] * middle[N_DOFS + q];
-        }
-        u[p] = su;
-        v[p] = sv;
         f[p] = 0.0;
-        if (!(isfinite(su) && isfinite(sv))) return -1;
+        if (!(isfinite(u[p]) && isfinite(v[p]))) return -1;
     }
 
     /* cutting */
@@ -580,18 +828,8 @@ static int take_step(Core *c) {
     f[SENSOR_POINT_X] += r[R_ACTUATOR_FORCE];
     f[SENSOR_POINT_Y] += r[R_ACTUATOR_FORCE + 1];
 
-    /* exact zero-order-hold update, every row summed in the kernel's order */
-    for (int s = 0; s < NS; s++) next[s] = 0.0;
-    for (int q = 0; q < NS; q++) {
-        const double xq = c->state[q];
-        const double *column = c->phi + q * NS;
-        for (int s = 0; s < NS; s++) next[s] += column[s] * xq;
-    }
-    for (int p = 0; p < NP; p++) {
-        const double fp = f[p];
-        const double *column = c->gamma + p * NS;
-        for (int s = 0; s < NS; s++) next[s] += column[s] * fp;
-    }
+    /* exact zero-order-hold update */
+    advance_state(c, c->state, c->phi, c->phi_z, c->gamma, c->gamma_z, f, next);
     memcpy(c->state, next, sizeof(next));
     memcpy(c->previous_force, f, sizeof(f));
     c->n = n + 1;

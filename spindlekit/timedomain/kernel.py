@@ -251,5 +251,7 @@ def _step_milling(
     return n_steps
 
 
-#: The compiled kernel; ``step_milling.py_func`` is the same code in pure Python.
-step_milling = numba.njit(cache=True, nogil=True, fastmath={"reassoc", "contract"})(_step_milling)
+#: The compiled kernel; ``step_milling.py_func`` is the same code in pure Python. The compiled sums may be
+#: reassociated (vectorised), which changes them by round-off only; no other fast-math assumption is made
+#: (the divergence check needs NaN and infinity).
+step_milling = numba.njit(cache=True, nogil=True, fastmath={"reassoc"})(_step_milling)
