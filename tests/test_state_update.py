@@ -42,12 +42,12 @@ def structures():
     }
 
 
-@pytest.mark.parametrize("name, kind", [("modal", "decoupled"), ("gyroscopic", "modal"), ("at rest", "modal"),
+@pytest.mark.parametrize("name, form", [("modal", "decoupled"), ("gyroscopic", "modal"), ("at rest", "modal"),
                                         ("circulatory", "modal")])
-def test_the_basis_block_diagonalises_the_exact_update(structures, name, kind):
+def test_the_basis_block_diagonalises_the_exact_update(structures, name, form):
     linear = structures[name]
     basis = state_basis(linear.K, linear.C)
-    assert basis.kind == kind
+    assert basis.form == form
     if name == "circulatory":
         assert np.any(linear.K != linear.K.T)  # really non-symmetric
     # every block is an invariant subspace of A: T^-1 A T is block diagonal

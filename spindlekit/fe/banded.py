@@ -12,7 +12,9 @@ a multiplier measures the growth of the elimination: on a chain, elimination
 condenses the part already eliminated onto the next node, and a large
 multiplier only appears next to a resonance of that clamped part. A line
 whose multiplier exceeds :data:`GROWTH_LIMIT` is solved again with partial
-pivoting (the algorithm of LAPACK's ``zgbtf2``/``zgbtrs``).
+pivoting (the algorithm of LAPACK's ``zgbtf2``/``zgbtrs``). The blocks of
+lines run in parallel on as many threads as the work warrants
+(:mod:`spindlekit.threads`).
 """
 
 from __future__ import annotations
@@ -21,6 +23,8 @@ import numba as nb
 import numpy as np
 import scipy.sparse as sps
 from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+from spindlekit import threads
 
 #: Frequency lines processed together by the vectorised kernel.
 LANES = 16
@@ -275,7 +279,11 @@ class BandedSweep:
         shape = (padded.size, outputs.size, inputs.size)
         out_r, out_i = np.empty(shape), np.empty(shape)
         flagged = np.zeros(padded.size, dtype=np.bool_)
-        _sweep_vectorised(*self._split, self.kl, self.ku, padded, inputs, outputs, out_r, out_i, flagged)
+        n = self.order.size
+        # complex multiply-adds of the elimination and the substitutions, 8 flops each
+        work = 8.0 * padded.size * n * (self.kl + 1) * (self.ku + 1 + inputs.size)
+        with threads.parallel(work):
+            _sweep_vectorised(*self._split, self.kl, self.ku, padded, inputs, outputs, out_r, out_i, flagged)
         result = (out_r + 1j * out_i)[: omegas.size]
         redo = np.nonzero(flagged[: omegas.size])[0]
         if redo.size:

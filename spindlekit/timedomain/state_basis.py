@@ -62,14 +62,14 @@ class StateBasis:
         ``T`` and ``T^-1``, ``(2n, 2n)``.
     bounds
         Block boundaries ``0 = b_0 < b_1 < ... = 2n``.
-    kind
+    form
         ``"decoupled"`` (a permutation), ``"modal"`` (from the eigen-decomposition) or ``"dense"``.
     """
 
     transform: np.ndarray
     inverse: np.ndarray
     bounds: np.ndarray
-    kind: str
+    form: str
 
     @property
     def size(self) -> int:
@@ -148,9 +148,9 @@ def state_basis(stiffness: np.ndarray, damping: np.ndarray) -> StateBasis:
 
 def block_form(basis: StateBasis, phi: np.ndarray, gamma: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
     """``(T^-1 Phi T, T^-1 Gamma)`` with the off-block entries dropped, or ``None`` if they are not round-off."""
-    if basis.kind == "dense":
+    if basis.form == "dense":
         return phi, gamma
-    if basis.kind == "decoupled":
+    if basis.form == "decoupled":
         # a permutation: no arithmetic, the off-block entries are exact zeros
         perm = np.argmax(basis.transform, axis=0)
         return np.ascontiguousarray(phi[np.ix_(perm, perm)]), np.ascontiguousarray(gamma[perm])
@@ -177,8 +177,8 @@ def _clusters(values: np.ndarray) -> list[tuple[np.ndarray, bool]]:
     real = np.abs(values.imag) <= 1e-12 * scale
     upper = np.nonzero((values.imag > 0) & ~real)[0]
     groups = []
-    for kind, complex_pair in ((upper, True), (np.nonzero(real)[0], False)):
-        order = kind[np.lexsort((values[kind].real, values[kind].imag))]
+    for members, complex_pair in ((upper, True), (np.nonzero(real)[0], False)):
+        order = members[np.lexsort((values[members].real, values[members].imag))]
         current: list[int] = []
         for i in order:
             if current and abs(values[i] - values[current[-1]]) > CLUSTER * max(abs(values[i]), 1.0):
