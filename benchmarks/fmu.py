@@ -5,7 +5,7 @@ Run: ``python benchmarks/fmu.py``. Two cuts, each 1 s long:
 - the case of ``benchmarks/simulate.py``: 4 teeth, 3000 rpm, 20 axial slices
   (30 deg helix), 2 modes per direction, 360 steps per revolution (18000
   internal steps);
-- the reference spindle (its reduced FE model, 22 DOFs with the gyroscopic
+- the reference spindle (its reduced FE model, 20 DOFs with the gyroscopic
   terms), a 2-flute slot at 12000 rpm, 360 steps per revolution (72000).
 
 For each: ``simulate.milling`` of the case, and the FMU (FMI 2.0 and 3.0,
@@ -15,7 +15,11 @@ getReal of all outputs, from initialisation), and ``fmpy.simulate_fmu`` with
 a 1 ms output interval (the whole call: instantiation, recording). Printed:
 wall times (best of 3 after a warm-up), real-time factors (simulated seconds
 per wall second) and the ratio to the native simulation, all in the same run.
-Target: real-time factor of the FMU in fmpy >= 50.
+Targets for the reference spindle: real-time factor >= 50 in the fmpy
+master loop at 1 ms, >= 100 for the C model alone. Both FMUs advance the
+structure in its block-diagonal basis (:mod:`spindlekit.timedomain.state_basis`);
+the baseline in the same run is the same FMU with the dense update (an
+export whose basis is the identity, the C model as it was).
 """
 
 from __future__ import annotations
@@ -53,6 +57,19 @@ def stepping(slave, step: float) -> None:
         slave.getReal(outputs)
 
 
+def dense_export(structure, process: CuttingProcess, path: Path, **options) -> Path:
+    """The FMU with the dense state update: exported with the identity as its basis."""
+    from spindlekit.fmu import interface
+    from spindlekit.timedomain.state_basis import dense_basis
+
+    chosen = interface.state_basis
+    interface.state_basis = lambda stiffness, damping: dense_basis(2 * stiffness.shape[0])
+    try:
+        return fmu.export(structure, process, path, **options)
+    finally:
+        interface.state_basis = chosen
+
+
 def case(name: str, structure, process: CuttingProcess, folder: Path, **options) -> None:
     revolutions = SIMULATED * process.speed_rpm / 60.0
     native = best_of(lambda: simulate.milling(structure, process, revolutions=revolutions, entry_revolutions=5,
@@ -71,8 +88,16 @@ def case(name: str, structure, process: CuttingProcess, folder: Path, **options)
         whole = best_of(lambda: simulate_fmu(directory, stop_time=SIMULATED, output_interval=COMMUNICATION_STEP),
                         repeats=3)
         shutil.rmtree(directory, ignore_errors=True)
+        dense_path = dense_export(structure, process, folder / f"dense{version[0]}.fmu", fmi_version=version,
+                                  entry_revolutions=5, **options)
+        dense_directory = extract(str(dense_path))
+        with instance(dense_path, directory=dense_directory) as slave:
+            dense_alone = best_of(lambda: stepping(slave, SIMULATED), repeats=3)
+            dense_loop = best_of(lambda: stepping(slave, COMMUNICATION_STEP), repeats=3)
+        shutil.rmtree(dense_directory, ignore_errors=True)
         for label, wall in (("one doStep (the C model)", alone), ("fmpy loop, 1 ms steps", loop),
-                            ("fmpy.simulate_fmu, 1 ms", whole)):
+                            ("fmpy.simulate_fmu, 1 ms", whole), ("dense update, one doStep", dense_alone),
+                            ("dense update, fmpy loop 1 ms", dense_loop)):
             print(f"  FMU {version} {label:28s} {wall * 1e3:7.1f} ms   real-time factor {SIMULATED / wall:6.1f}"
                   f"   ratio to native {native / wall:5.2f}")
 

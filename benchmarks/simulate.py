@@ -10,6 +10,13 @@ same run, with their ratio and the largest difference of the two
 trajectories over the common span.
 
 Targets on the 2-core reference machine: ratio >= 50, 1 s of cut < 0.5 s.
+
+Second case, the reference spindle (its reduced FE model with the
+gyroscopic terms at 12000 rpm, 2-flute slot, 360 steps per revolution, 1 s
+of cut = 72000 steps): ``simulate.milling`` with the block-diagonal (modal)
+state update against the baseline measured in the same run, the dense
+zero-order-hold update compiled as the kernel was before (no reassociated
+sums), and the largest difference of the two trajectories. Target: >= 4x.
 """
 
 from __future__ import annotations
@@ -58,5 +65,39 @@ def main() -> None:
     print(f"  the cut: {result.summary()}")
 
 
+def reference_spindle() -> None:
+    import numba
+
+    from spindlekit.assemblies import maxmill
+    from spindlekit.timedomain import kernel as kernels
+
+    slot = CuttingProcess(EndMill(diameter=0.012, teeth=2), 7e8, 2.1e8, radial_immersion=1.0, milling="down",
+                          feed_per_tooth=1e-4, axial_depth=0.4e-3, speed_rpm=12000.0)
+    options = dict(revolutions=200.0, steps_per_revolution=360, slices=1, entry_revolutions=5)
+    asm = maxmill()
+    linear = simulate.time_structure(asm, slot, slot.speed_rpm)
+    present = numba.njit(nogil=True)(kernels._step_milling)  # the kernel as it was: dense update, sums in order
+
+    def baseline():
+        problem = simulate.prepare(linear, slot, state_update="dense", **options)
+        return problem.result(problem.run(kernel=present))
+
+    fast = best_of(lambda: simulate.milling(linear, slot, **options), repeats=5)
+    slow = best_of(baseline, repeats=3)
+    whole = best_of(lambda: simulate.milling(asm, slot, **options), repeats=3)
+    block = simulate.prepare(linear, slot, **options)
+    a = block.run()
+    b = simulate.prepare(linear, slot, state_update="dense", **options).run(kernel=present)
+    difference = np.abs(a["u"] - b["u"]).max() / np.abs(b["u"]).max()
+    print(f"\nreference spindle ({linear.n_dofs} DOFs reduced, gyroscopic), 2-flute slot at 12000 rpm, "
+          f"{block.n_steps} steps = {block.n_steps * block.dt:g} s of cut")
+    print(f"  simulate.milling, block-diagonal update:  {fast * 1e3:8.1f} ms")
+    print(f"  baseline, dense update (present kernel):  {slow * 1e3:8.1f} ms")
+    print(f"  ratio baseline / block:                   {slow / fast:8.1f}x   (target >= 4x)")
+    print(f"  with the FE reduction (from the Assembly): {whole * 1e3:8.1f} ms")
+    print(f"  trajectories agree to {difference:.1e} of the displacement range")
+
+
 if __name__ == "__main__":
     main()
+    reference_spindle()
