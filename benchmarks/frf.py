@@ -10,6 +10,13 @@ times are printed side by side.
 
 Targets on the 2-core reference machine: ratio >= 50, fast path < 10 ms at
 rest and < 50 ms at 3000 rpm, with at least 40 elements and 4001 lines.
+
+Large model: the reference spindle meshed to 2040 elements (7164 DOFs), the
+tool-tip FRF at 4001 lines at rest and at 15000 rpm by the automatic method
+(the rational Krylov projection of :mod:`spindlekit.fe.krylov` above 600
+DOFs per system) against the banded solve of every line measured in the
+same run, with the largest difference relative to the largest response.
+Target: < 1 s.
 """
 
 from __future__ import annotations
@@ -130,6 +137,24 @@ def ross_comparison() -> None:
           f"(ratio {ross_time / ours_time:.0f}x)")
 
 
+def large_model() -> None:
+    asm = maxmill(element_length=0.0002)
+    for speed in (0.0, 15000.0):
+        fe = asm.fe(speed_rpm=speed)
+        elements = sum(z.size - 1 for _, z in fe.mesh.beam_nodes.values())
+        tip = fe.index(asm.tool_tip, "x")
+        fast = best_of(lambda: fe.at_speed(speed).receptance([tip], [tip], FREQS), repeats=3)
+        banded = best_of(lambda: fe.receptance([tip], [tip], FREQS, method="banded"), repeats=1)
+        exact = fe.receptance([tip], [tip], FREQS, method="banded")
+        projected = fe.receptance([tip], [tip], FREQS)
+        error = np.abs(projected - exact).max() / np.abs(exact).max()
+        print(f"\nlarge model at {speed:6.0f} rpm: {elements} elements, {fe.n_dofs} DOFs, {FREQS.size} lines")
+        print(f"  automatic (projected sweep)      {fast * 1e3:8.1f} ms   (target < 1000 ms)")
+        print(f"  baseline (banded solve per line) {banded * 1e3:8.1f} ms   ratio {banded / fast:5.1f}x")
+        print(f"  max difference / max response   {error:8.1e}")
+
+
 if __name__ == "__main__":
     reference_spindle()
+    large_model()
     ross_comparison()

@@ -1,11 +1,14 @@
-"""How many threads the compiled parallel loops use: chosen by problem size, capped by the user.
+"""How many threads the compiled parallel loops and BLAS use: chosen by problem size, capped by the user.
 
 A parallel numba loop costs a fixed start-up per call and per thread; on a
 small problem (the FRF of a 40-element spindle) that overhead exceeds the
 work, and on a loaded machine a thread that is not scheduled at once stalls
 the whole call. So each parallel kernel asks :func:`threads_for` with an
 estimate of its work (in floating-point operations) and runs with one
-thread per :data:`WORK_PER_THREAD` of it, never more than the cap.
+thread per :data:`WORK_PER_THREAD` of it, never more than the cap. The same
+holds for the many small BLAS operations of an iterative eigensolver
+(:func:`blas`): on the loaded 2-core machine, ARPACK on a 7000-state
+operator took 16 s of BLAS time with OpenBLAS's two threads and 0.7 s with one.
 
 The cap is, in order: the last :func:`set_threads` call, the environment
 variable ``SPINDLEKIT_NUM_THREADS``, or numba's own default (the number of
@@ -72,6 +75,16 @@ def threads_for(work: float) -> int:
     """Threads for a parallel loop of about ``work`` floating-point operations: one per WORK_PER_THREAD, capped."""
     wanted = int(work // WORK_PER_THREAD) if work > 0 else 1
     return max(1, min(get_threads(), wanted))
+
+
+@contextmanager
+def blas(work: float) -> Iterator[int]:
+    """Run the block with BLAS (OpenBLAS, MKL, ...) on the threads :func:`threads_for` chooses; restored after."""
+    from threadpoolctl import threadpool_limits
+
+    count = threads_for(work)
+    with threadpool_limits(limits=count, user_api="blas"):
+        yield count
 
 
 @contextmanager

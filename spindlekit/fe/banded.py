@@ -32,17 +32,23 @@ LANES = 16
 GROWTH_LIMIT = 1.0e4
 
 
-def bandwidth_ordering(pattern: np.ndarray) -> tuple[np.ndarray, int, int]:
+def bandwidth_ordering(pattern) -> tuple[np.ndarray, int, int]:
     """A DOF permutation and its half-bandwidths ``(order, kl, ku)``.
 
     The natural order (DOFs numbered along z) or reverse Cuthill-McKee on the
-    structural non-zeros ``pattern``, whichever gives the narrower band.
+    structural non-zeros ``pattern`` (dense boolean or sparse), whichever
+    gives the narrower band.
     """
-    graph = sps.csr_matrix(pattern | pattern.T)
-    candidates = (np.arange(pattern.shape[0]), np.asarray(reverse_cuthill_mckee(graph, symmetric_mode=True)))
+    pattern = sps.coo_matrix(pattern)
+    n = pattern.shape[0]
+    graph = sps.csr_matrix((np.ones(pattern.nnz), (pattern.row, pattern.col)), shape=(n, n))
+    graph = graph + graph.T
+    candidates = (np.arange(n), np.asarray(reverse_cuthill_mckee(graph, symmetric_mode=True)))
     best = None
     for order in candidates:
-        rows, cols = np.nonzero(pattern[np.ix_(order, order)])
+        position = np.empty(n, dtype=np.int64)
+        position[order] = np.arange(n)
+        rows, cols = position[pattern.row], position[pattern.col]
         kl = int(np.max(rows - cols, initial=0))
         ku = int(np.max(cols - rows, initial=0))
         if best is None or kl + ku < best[1] + best[2]:
@@ -50,31 +56,20 @@ def bandwidth_ordering(pattern: np.ndarray) -> tuple[np.ndarray, int, int]:
     return best
 
 
-def to_row_band(matrix: np.ndarray, kl: int, ku: int) -> np.ndarray:
-    """Row band storage: ``A[i, j]`` at ``band[i, kl + j - i]``."""
-    n = matrix.shape[0]
-    band = np.zeros((n, kl + ku + 1), dtype=matrix.dtype)
-    for offset in range(-kl, ku + 1):
-        diagonal = np.diagonal(matrix, offset)
-        if offset >= 0:
-            band[: n - offset, kl + offset] = diagonal
-        else:
-            band[-offset:, kl + offset] = diagonal
+def to_row_band(matrix, kl: int, ku: int) -> np.ndarray:
+    """Row band storage (dense or sparse input): ``A[i, j]`` at ``band[i, kl + j - i]``."""
+    coo = sps.coo_matrix(matrix)
+    band = np.zeros((coo.shape[0], kl + ku + 1), dtype=np.result_type(coo.dtype, float))
+    np.add.at(band, (coo.row, kl + coo.col - coo.row), coo.data)
     return band
 
 
-def to_lapack_band(matrix: np.ndarray, kl: int, ku: int) -> np.ndarray:
+def to_lapack_band(matrix, kl: int, ku: int) -> np.ndarray:
     """LAPACK band storage with ``kl`` extra rows for pivoting fill-in:
     ``A[i, j]`` at ``ab[kl + ku + i - j, j]``."""
-    n = matrix.shape[0]
-    ab = np.zeros((2 * kl + ku + 1, n), dtype=complex)
-    for offset in range(-kl, ku + 1):  # offset = j - i
-        diagonal = np.diagonal(matrix, offset)
-        row = kl + ku - offset
-        if offset >= 0:
-            ab[row, offset:] = diagonal
-        else:
-            ab[row, : n + offset] = diagonal
+    coo = sps.coo_matrix(matrix)
+    ab = np.zeros((2 * kl + ku + 1, coo.shape[0]), dtype=complex)
+    np.add.at(ab, (kl + ku + coo.row - coo.col, coo.col), coo.data)
     return ab
 
 
@@ -252,19 +247,21 @@ class BandedSweep:
     Parameters
     ----------
     a0, a1, a2
-        Dense (n, n) coefficient matrices (complex allowed).
+        (n, n) coefficient matrices, dense or sparse (complex allowed).
     """
 
-    def __init__(self, a0: np.ndarray, a1: np.ndarray, a2: np.ndarray):
-        pattern = (a0 != 0) | (a1 != 0) | (a2 != 0)
+    def __init__(self, a0, a1, a2):
+        matrices = [sps.csr_matrix(a, dtype=complex) for a in (a0, a1, a2)]
+        pattern = abs(matrices[0]) + abs(matrices[1]) + abs(matrices[2])
+        pattern.eliminate_zeros()
         self.order, self.kl, self.ku = bandwidth_ordering(pattern)
         self.position = np.empty_like(self.order)
         self.position[self.order] = np.arange(self.order.size)
-        ix = np.ix_(self.order, self.order)
-        diagonal = np.abs(np.diag(a0)[self.order])
+        diagonal = np.abs(matrices[0].diagonal()[self.order])
         diagonal[diagonal == 0] = 1.0
         self.scale = 1.0 / np.sqrt(diagonal)
-        self._scaled = [self.scale[:, None] * np.asarray(a, dtype=complex)[ix] * self.scale[None, :] for a in (a0, a1, a2)]
+        scaling = sps.diags(self.scale)
+        self._scaled = [scaling @ a[self.order][:, self.order] @ scaling for a in matrices]
         bands = [to_row_band(a, self.kl, self.ku) for a in self._scaled]
         self._split = [np.ascontiguousarray(part) for band in bands for part in (band.real, band.imag)]
         self._lapack: tuple[np.ndarray, ...] | None = None

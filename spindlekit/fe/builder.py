@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sps
 
 from spindlekit.conventions import DIRECTIONS
 from spindlekit.fe.mesh import JointLink, Mesh
@@ -18,6 +19,10 @@ class MatrixBuilder:
     ``K`` is the real stiffness, ``D`` its hysteretic part (the model's
     complex stiffness is ``K + i D``), ``C`` the viscous damping and ``G``
     the gyroscopic matrix per unit spin speed (rad/s).
+
+    The contributions are collected as (row, column, value) triplets and
+    summed into sparse matrices (:attr:`matrices`), so that memory grows
+    with the number of elements, not with its square.
     """
 
     MATRICES = ("M", "K", "C", "D", "G")
@@ -27,8 +32,24 @@ class MatrixBuilder:
         self.axial = mesh.axial
         #: the spindle speed the model is built at, rpm (speed-dependent components read it)
         self.speed_rpm = float(speed_rpm)
-        n = mesh.n_dofs
-        self.matrices = {m: np.zeros((n, n)) for m in self.MATRICES}
+        self._triplets: dict[str, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {m: [] for m in self.MATRICES}
+
+    @property
+    def matrices(self) -> dict[str, sps.csr_matrix]:
+        """The summed contributions, ``(n, n)`` scipy CSR matrices (explicit zeros removed)."""
+        n = self.mesh.n_dofs
+        out = {}
+        for which, parts in self._triplets.items():
+            if parts:
+                rows, cols, values = (np.concatenate(p) for p in zip(*parts))
+            else:
+                rows = cols = np.zeros(0, dtype=np.int64)
+                values = np.zeros(0)
+            matrix = sps.csr_matrix((values, (rows, cols)), shape=(n, n))
+            matrix.sum_duplicates()
+            matrix.eliminate_zeros()
+            out[which] = matrix
+        return out
 
     def z(self, port: Port) -> float:
         """Axial position of a port in the assembly, m."""
@@ -72,8 +93,10 @@ class MatrixBuilder:
         rows = np.broadcast_to(dofs[..., :, None], block.shape).ravel()
         cols = np.broadcast_to(dofs[..., None, :], block.shape).ravel()
         values = block.ravel()
-        free = (rows >= 0) & (cols >= 0)
-        np.add.at(self.matrices[which], (rows[free], cols[free]), values[free])
+        free = (rows >= 0) & (cols >= 0) & (values != 0)
+        if np.any(free):
+            self._triplets[which].append((rows[free].astype(np.int64), cols[free].astype(np.int64),
+                                          np.asarray(values[free], dtype=float)))
 
     def link(self, dofs_a: np.ndarray, dofs_b: np.ndarray | None, stiffness: np.ndarray,
              damping: np.ndarray | None = None, loss: np.ndarray | None = None) -> None:

@@ -11,7 +11,16 @@ Solutions exploit the structure a spindle usually has: the x-z and y-z
 planes decouple at rest, and an isotropic rotor (equal planes, coupled only
 gyroscopically) block-diagonalises in the complex coordinates
 ``X +/- i Y`` into a forward and a backward system of half the size.
+
+The matrices are kept sparse (a spindle is a chain: a few non-zeros per
+row), so memory grows linearly with the number of elements. ``FEModel.M``,
+``.K``, ... give them dense for models up to :data:`DENSE_LIMIT` DOFs;
+:meth:`FEModel.matrices` gives them sparse at any size. The lowest modes of
+a large model come from a sparse shift-invert eigensolver
+(:mod:`spindlekit.fe.eigen`); a small one, or ``method="dense"``, takes the
+dense state-space eigen-decomposition, the reference.
 """
+
 
 from __future__ import annotations
 
@@ -21,12 +30,16 @@ from typing import TYPE_CHECKING, Callable, Sequence
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sps
+import scipy.sparse.linalg as spla
 
 from spindlekit import checks
 from spindlekit.conventions import DIRECTIONS, PARTNER, PLANE_OF, RPM, SIGN
-from spindlekit.errors import NotFoundError, ParameterError, SingularModelError
+from spindlekit.errors import LimitError, NotFoundError, ParameterError, SingularModelError
 from spindlekit.fe.banded import BandedSweep
 from spindlekit.fe.builder import MatrixBuilder
+from spindlekit.fe.eigen import nearest_eigenpairs
+from spindlekit.fe.krylov import projected_sweep
 from spindlekit.fe.mesh import Dof, Mesh, discretise
 from spindlekit.model.ports import Port
 from spindlekit.progress import ProgressArgument, reporting
@@ -36,6 +49,18 @@ if TYPE_CHECKING:  # pragma: no cover
     from spindlekit.model.assembly import Assembly
     from spindlekit.results.modal import ModalModel
     from spindlekit.fe.reduction import ReducedModel
+
+#: Largest model (DOFs) whose matrices FEModel.M, .K, ... give dense (one matrix of 3000 DOFs is 72 MB).
+DENSE_LIMIT = 3000
+#: Largest system (DOFs) whose whole state-space eigenproblem is solved dense (all modes; about 5 s at 1000).
+DENSE_EIGEN_LIMIT = 1000
+#: Subsystems larger than this (DOFs) take their lowest modes from the sparse eigensolver when a number is asked.
+SPARSE_MODES_SIZE = 400
+#: Extra eigenvalues asked of the sparse eigensolver per system (it returns both halves of the spectrum).
+SPARSE_MODES_MARGIN = 8
+#: The automatic FRF method projects (rational Krylov) systems larger than this (DOFs) over at least PROJECTED_LINES.
+PROJECTED_SIZE = 600
+PROJECTED_LINES = 200
 
 
 def build_fe_model(
@@ -164,16 +189,57 @@ class Campbell:
 
 
 class _Subsystem:
-    """A set of DOFs solved together: Z(w) = A0 + w A1 + w^2 A2."""
+    """A set of DOFs solved together: Z(w) = A0 + w A1 + w^2 A2 (sparse; dense on demand for small ones)."""
 
-    def __init__(self, dofs: np.ndarray, a0: np.ndarray, a1: np.ndarray, a2: np.ndarray):
+    def __init__(self, dofs: np.ndarray, a0, a1, a2, owner: str = "model"):
         self.dofs = dofs
-        self.a0, self.a1, self.a2 = a0, a1, a2
+        self.sparse = [sps.csr_matrix(a, dtype=complex) for a in (a0, a1, a2)]
         self.local = {int(d): k for k, d in enumerate(dofs)}
+        self.owner = owner
+        #: eigenpairs of a nearby system to start the sparse eigensolver from (a Campbell diagram's previous speed)
+        self.warm: tuple[np.ndarray, np.ndarray] | None = None
+        #: the eigenpairs the sparse eigensolver found last
+        self.found: tuple[np.ndarray, np.ndarray] | None = None
+
+    @property
+    def size(self) -> int:
+        return self.dofs.size
+
+    @cached_property
+    def _dense(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        if self.size > DENSE_LIMIT:
+            raise LimitError(f"FE model '{self.owner}': a dense solution of its {self.size}-DOF system would need "
+                             f"{self.size**2 * 16 / 1e9:.1f} GB per matrix; ask for the lowest modes "
+                             "(modes(n)) or use the banded FRF")
+        return tuple(a.toarray() for a in self.sparse)
+
+    @property
+    def a0(self) -> np.ndarray:
+        return self._dense[0]
+
+    @property
+    def a1(self) -> np.ndarray:
+        return self._dense[1]
+
+    @property
+    def a2(self) -> np.ndarray:
+        return self._dense[2]
 
     @cached_property
     def banded(self) -> BandedSweep:
-        return BandedSweep(self.a0, self.a1, self.a2)
+        return BandedSweep(*self.sparse)
+
+    def lowest(self, count: int) -> tuple[np.ndarray, np.ndarray]:
+        """The ``count`` eigenvalues nearest 0 (both halves of the spectrum) and their displacement vectors."""
+        k, b, m = self.sparse[0], -1j * self.sparse[1], -self.sparse[2]
+        count = min(count, 2 * self.size - 2)
+        try:
+            self.found = nearest_eigenpairs(k, b, m, count, start=self.warm)
+        except SingularModelError:
+            # a free (unsupported) model: shift off the rigid-body modes at 0
+            scale = np.sqrt(abs(k.diagonal()).max() / max(abs(m.diagonal()).max(), 1e-300))
+            self.found = nearest_eigenpairs(k, b, m, count, shift=-1e-6 * scale, start=self.warm)
+        return self.found
 
     @cached_property
     def undamped_frequencies(self) -> np.ndarray | None:
@@ -181,9 +247,11 @@ class _Subsystem:
 
         ``None`` for a damped system, whose dynamic stiffness is regular at every real frequency.
         """
-        viscous = self.a1.imag  # C + Omega G (or C in complex coordinates); G is skew
-        if np.any(self.a0.imag) or np.any(viscous + viscous.T):
+        viscous = self.sparse[1].imag  # C + Omega G (or C in complex coordinates); G is skew
+        if self.sparse[0].imag.count_nonzero() or (viscous + viscous.T).count_nonzero():
             return None
+        if self.size > DENSE_LIMIT:
+            return None  # too large for all its modes: the solve's own finiteness check reports a singular line
         lam, _ = self.eigen()
         return np.unique(np.abs(lam.imag[lam.imag > 0]))
 
@@ -204,13 +272,22 @@ class _Subsystem:
 
     def solve(self, omegas: np.ndarray, inputs: list[int], outputs: list[int], method: str) -> np.ndarray:
         """(n_freq, n_out, n_in) receptances between local DOF indices."""
+        if method == "auto":
+            method = "projected" if self.size > PROJECTED_SIZE and omegas.size >= PROJECTED_LINES else "banded"
+        if method == "projected":
+            return projected_sweep(*self.sparse, omegas, np.array(inputs), np.array(outputs))
         if method == "banded":
             return self.banded.solve(omegas, np.array(inputs), np.array(outputs))
         if method == "direct":
-            n = self.a0.shape[0]
+            n = self.size
             rhs = np.zeros((n, len(inputs)), dtype=complex)
             rhs[inputs, np.arange(len(inputs))] = 1.0
             out = np.empty((omegas.size, len(outputs), len(inputs)), dtype=complex)
+            if n > DENSE_LIMIT:  # a sparse LU per line
+                a0, a1, a2 = self.sparse
+                for f, w in enumerate(omegas):
+                    out[f] = spla.splu((a0 + w * a1 + w * w * a2).tocsc()).solve(rhs)[outputs]
+                return out
             for f, w in enumerate(omegas):
                 try:
                     out[f] = np.linalg.solve(self.a0 + w * self.a1 + w * w * self.a2, rhs)[outputs]
@@ -223,10 +300,14 @@ class _Subsystem:
             residue = right[np.array(outputs)][:, None, :] * left_rows[:, np.array(inputs)].T[None, :, :]
             s = 1j * omegas
             return np.einsum("oir,fr->foi", residue, 1.0 / (s[:, None] - lam[None, :]))
-        raise ParameterError(f"unknown FRF method {method!r}; use 'auto', 'banded', 'modal' or 'direct'")
+        raise ParameterError(f"unknown FRF method {method!r}; use 'auto', 'banded', 'projected', 'modal' or 'direct'")
 
     @cached_property
     def _state_space_modes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        if self.size > DENSE_EIGEN_LIMIT:
+            raise LimitError(f"FE model '{self.owner}': all modes of its {self.size}-DOF system would need the dense "
+                             f"eigen-solution of a {2 * self.size}-state matrix; ask for the lowest modes, modes(n), "
+                             "or use the banded FRF")
         return _state_space(self.a0, -1j * self.a1, -self.a2)
 
     def state_space_modes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -238,8 +319,14 @@ class _Subsystem:
         """
         return self._state_space_modes
 
-    def eigen(self) -> tuple[np.ndarray, np.ndarray]:
-        """Eigenvalues and displacement eigenvectors (all 2n of them)."""
+    def eigen(self, count: int | None = None, method: str = "auto") -> tuple[np.ndarray, np.ndarray]:
+        """Eigenvalues and displacement eigenvectors: all 2n of them (dense), or about ``count`` nearest 0."""
+        if method == "sparse" or (method == "auto" and count is not None and self.size > SPARSE_MODES_SIZE
+                                  and 2 * count + SPARSE_MODES_MARGIN < self.size):
+            return self.lowest(2 * (count or 1) + SPARSE_MODES_MARGIN)
+        if method not in ("auto", "dense", "sparse"):
+            raise ParameterError(f"FE model '{self.owner}': method must be 'auto', 'dense' or 'sparse', "
+                                 f"got {method!r}")
         lam, right, _ = self.state_space_modes()
         return lam, right
 
@@ -264,21 +351,66 @@ def _state_space(k: np.ndarray, b: np.ndarray, m: np.ndarray) -> tuple[np.ndarra
 SINGULAR_DISTANCE = 1e-7
 
 
-def _clearly_positive_definite(k: np.ndarray) -> bool:
-    """Cholesky of the diagonally scaled stiffness with no pivot near round-off.
+def _clearly_positive_definite(k) -> bool:
+    """Cholesky of the diagonally scaled (sparse, symmetric) stiffness with no pivot near round-off.
 
     A rigid-body mode or a mechanism leaves a pivot at round-off level; only
-    then is the (costlier) eigen-analysis needed to find and name it.
+    then is the (costlier) eigen-analysis needed to find and name it. A large
+    matrix is factored sparse with symmetric ordering and diagonal pivots:
+    the pivots of that LU are the squares of the Cholesky diagonal.
     """
-    d = np.diag(k)
+    k = sps.csr_matrix(k)
+    d = k.diagonal()
     if np.any(d <= 0):
         return False
-    scale = 1.0 / np.sqrt(d)
+    scale = sps.diags(1.0 / np.sqrt(d))
+    scaled = scale @ k @ scale
+    if k.shape[0] <= DENSE_LIMIT:
+        try:
+            factor = np.linalg.cholesky(scaled.toarray())
+        except np.linalg.LinAlgError:
+            return False
+        return bool(np.min(np.diag(factor)) ** 2 > 1e-9)
     try:
-        factor = np.linalg.cholesky(scale[:, None] * k * scale[None, :])
-    except np.linalg.LinAlgError:
+        lu = spla.splu(scaled.tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                       options={"SymmetricMode": True})
+    except RuntimeError:
         return False
-    return bool(np.min(np.diag(factor)) ** 2 > 1e-9)
+    if not np.array_equal(lu.perm_r, lu.perm_c):
+        return False
+    return bool(np.min(lu.U.diagonal().real) > 1e-9)
+
+
+def _csr(value, key: str, name: str) -> sps.csr_matrix:
+    """A model matrix as float CSR; a complex one is refused (the hysteretic part is D)."""
+    if np.iscomplexobj(value.data if sps.issparse(value) else np.asarray(value)):
+        raise ParameterError(f"FE model '{name}': matrix {key} must be real (give hysteretic stiffness as D)")
+    matrix = sps.csr_matrix(value, dtype=float)
+    if matrix.ndim != 2 or matrix.shape[0] != matrix.shape[1]:
+        raise ParameterError(f"FE model '{name}': matrix {key} must be square, got shape {matrix.shape}")
+    return matrix
+
+
+def _solve(a: sps.spmatrix, b: np.ndarray) -> np.ndarray:
+    """``a^-1 b`` by sparse LU (a singular ``a`` raises numpy's LinAlgError, as a dense solve does)."""
+    try:
+        return spla.splu(sps.csc_matrix(a)).solve(np.asarray(b, dtype=float))
+    except RuntimeError as error:
+        raise np.linalg.LinAlgError(str(error)) from error
+
+
+def _block(a: sps.csr_matrix, rows: np.ndarray, cols: np.ndarray) -> sps.csr_matrix:
+    return a[rows][:, cols]
+
+
+def _any(a: sps.spmatrix) -> bool:
+    return a.count_nonzero() > 0
+
+
+def _close(a: sps.spmatrix, b: sps.spmatrix, rtol: float) -> bool:
+    """``numpy.allclose(a, b, rtol, atol=0)`` for sparse matrices: ``|a - b| <= rtol |b|`` everywhere."""
+    excess = abs(a - b) - rtol * abs(b)
+    return excess.nnz == 0 or excess.max() <= 0.0
 
 
 class FEModel:
@@ -288,7 +420,9 @@ class FEModel:
     ----------
     M, K, C, D, G
         Mass, real stiffness, viscous damping, hysteretic stiffness and
-        gyroscopic matrix per unit spin speed (rad/s), all (n, n).
+        gyroscopic matrix per unit spin speed (rad/s), all (n, n), dense or
+        scipy sparse (kept sparse; the attributes ``M``, ``K``, ... give them
+        dense up to :data:`DENSE_LIMIT` DOFs).
     dofs
         Description of each DOF.
     port_dofs
@@ -341,7 +475,8 @@ class FEModel:
     ):
         if isinstance(speed_rpm, bool) or not isinstance(speed_rpm, (int, float, np.number)) or not np.isfinite(speed_rpm):
             raise ParameterError(f"FE model '{name}': speed_rpm must be a finite number, got {speed_rpm!r}")
-        self.M, self.K, self.C, self.D, self.G = M, K, C, D, G
+        self._sparse = {key: _csr(value, key, name) for key, value in zip("MKCDG", (M, K, C, D, G))}
+        self._dense: dict[str, np.ndarray] = {}
         self.dofs = list(dofs)
         self.port_dofs = port_dofs
         self.speed_rpm = float(speed_rpm)
@@ -351,17 +486,52 @@ class FEModel:
         self.speed_terms = speed_terms
         self._base: dict[str, np.ndarray] | None = None
 
+    # matrices -------------------------------------------------------------
+    def _dense_matrix(self, key: str) -> np.ndarray:
+        if key not in self._dense:
+            n = self.n_dofs
+            if n > DENSE_LIMIT:
+                raise LimitError(f"FE model '{self.name}': {n} DOFs; its dense {key} would take {n * n * 8 / 1e9:.2f} GB "
+                                 f"(dense matrices are given up to {DENSE_LIMIT} DOFs); use matrices(sparse=True)")
+            self._dense[key] = self._sparse[key].toarray()
+        return self._dense[key]
+
+    @property
+    def M(self) -> np.ndarray:
+        """Mass matrix, dense (up to :data:`DENSE_LIMIT` DOFs; :meth:`matrices` for any size)."""
+        return self._dense_matrix("M")
+
+    @property
+    def K(self) -> np.ndarray:
+        """Real stiffness (elastic plus geometric; non-symmetric with cross-coupled bearings), dense."""
+        return self._dense_matrix("K")
+
+    @property
+    def C(self) -> np.ndarray:
+        """Viscous damping, dense."""
+        return self._dense_matrix("C")
+
+    @property
+    def D(self) -> np.ndarray:
+        """Hysteretic stiffness (the complex stiffness is ``K + i D``), dense."""
+        return self._dense_matrix("D")
+
+    @property
+    def G(self) -> np.ndarray:
+        """Gyroscopic matrix per unit spin speed (rad/s), dense."""
+        return self._dense_matrix("G")
+
     @classmethod
     def from_parts(cls, base: dict[str, np.ndarray], dofs: Sequence[Dof], port_dofs: dict[Port, dict[str, int]],
                    speed_rpm: float = 0.0, *, speed_terms=None, **options) -> "FEModel":
         """The model from the speed-independent matrices ``base`` and the speed terms evaluated at ``speed_rpm``."""
-        matrices = dict(base)
+        matrices = {k: sps.csr_matrix(v) for k, v in base.items()}
         if speed_terms is not None:
             for key, value in speed_terms(speed_rpm).items():
-                matrices[key] = base[key] + value
+                matrices[key] = matrices[key] + sps.csr_matrix(value)
         model = cls(matrices["M"], matrices["K"], matrices["C"], matrices["D"], matrices["G"], dofs, port_dofs,
                     speed_rpm, speed_terms=speed_terms, **options)
-        model._base = base
+        model._base = {k: _csr(v, k, model.name) for k, v in base.items()}
         return model
 
     # bookkeeping ----------------------------------------------------------
@@ -405,20 +575,22 @@ class FEModel:
         """The same model at another spin speed (matrices shared; speed-dependent components re-stamped)."""
         options = {"name": self.name, "assembly": self.assembly, "mesh": self.mesh}
         if self.speed_terms is None:
-            return FEModel(self.M, self.K, self.C, self.D, self.G, self.dofs, self.port_dofs, speed_rpm, **options)
-        base = self._base if self._base is not None else {"M": self.M, "K": self.K, "C": self.C, "D": self.D,
-                                                          "G": self.G}
+            model = FEModel(*(self._sparse[k] for k in "MKCDG"), self.dofs, self.port_dofs, speed_rpm, **options)
+            # the same matrices: their dense copies and plane structure carry over
+            model._dense = self._dense
+            if "_structure" in self.__dict__:
+                model.__dict__["_structure"] = self._structure
+            return model
+        base = self._base if self._base is not None else dict(self._sparse)
         return FEModel.from_parts(base, self.dofs, self.port_dofs, speed_rpm, speed_terms=self.speed_terms,
                                   **options)
 
-    def matrices(self, sparse: bool = False) -> dict[str, np.ndarray]:
-        """The system matrices (``G`` per unit spin speed), dense or as scipy CSR."""
-        out = {"M": self.M, "K": self.K, "C": self.C, "D": self.D, "G": self.G}
+    def matrices(self, sparse: bool = False) -> dict:
+        """The system matrices (``G`` per unit spin speed), dense (up to :data:`DENSE_LIMIT` DOFs) or as scipy CSR
+        (any size; shared with the model, do not modify)."""
         if sparse:
-            import scipy.sparse as sps
-
-            out = {k: sps.csr_matrix(v) for k, v in out.items()}
-        return out
+            return dict(self._sparse)
+        return {k: self._dense_matrix(k) for k in "MKCDG"}
 
     def dynamic_stiffness(self, freq_hz: float) -> np.ndarray:
         """Z = K + i D + i w (C + Omega G) - w^2 M at one frequency."""
@@ -428,7 +600,7 @@ class FEModel:
     # checks ---------------------------------------------------------------
     def check(self, require_support: bool = True) -> None:
         """Raise :class:`~spindlekit.errors.SingularModelError` for massless DOFs, rigid-body modes or mechanisms."""
-        diag = np.diag(self.M)
+        diag = self._sparse["M"].diagonal()
         massless = np.nonzero(diag <= 0.0)[0]
         if massless.size:
             d = self.dofs[massless[0]]
@@ -441,14 +613,20 @@ class FEModel:
             return
         for plane in self._planes_present():
             idx = self._plane_dofs(plane)
-            k = self.K[np.ix_(idx, idx)]
+            k = _block(self._sparse["K"], idx, idx)
             k = 0.5 * (k + k.T)  # the support check is on the symmetric part (cross-coupling is circulatory)
             if _clearly_positive_definite(k):
                 continue
-            m = self.M[np.ix_(idx, idx)]
-            values, vectors = sla.eigh(k, m)
+            m = _block(self._sparse["M"], idx, idx)
+            if idx.size <= DENSE_LIMIT:
+                values, vectors = sla.eigh(k.toarray(), m.toarray())
+                largest = abs(values[-1])
+            else:  # the lowest mode by shift-invert just below 0; the largest bounded by the diagonal
+                largest = float(np.max(k.diagonal() / m.diagonal()))
+                shift = -1e-9 * largest
+                values, vectors = spla.eigsh(k.tocsc(), 1, m.tocsc(), sigma=shift, which="LM")
             # rigid-body eigenvalues come out at round-off, about 1e-17 of the largest
-            tolerance = max(1e-13 * abs(values[-1]), (2 * np.pi * 1e-3) ** 2)
+            tolerance = max(1e-13 * largest, (2 * np.pi * 1e-3) ** 2)
             if values[0] < tolerance:
                 shape = np.abs(vectors[:, 0])
                 worst = idx[int(np.argmax(shape))]
@@ -471,12 +649,13 @@ class FEModel:
     def _structure(self) -> dict:
         """Which planes couple, and whether the rotor is isotropic."""
         planes = {p: self._plane_dofs(p) for p in self._planes_present()}
-        static = [self.M, self.K, self.C, self.D]
+        sparse = self._sparse
+        static = [sparse[k] for k in "MKCD"]
+        gyro = sparse["G"]
 
         def coupled(p: str, q: str, with_gyro: bool) -> bool:
-            ix = np.ix_(planes[p], planes[q])
-            mats = static + ([self.G] if with_gyro else [])
-            return any(np.any(a[ix] != 0) for a in mats)
+            mats = static + ([gyro] if with_gyro else [])
+            return any(_any(_block(a, planes[p], planes[q])) for a in mats)
 
         info = {"planes": planes, "isotropic": False}
         names = list(planes)
@@ -486,19 +665,15 @@ class FEModel:
             info["xy_gyro"] = coupled("X", "Y", True)
             partner = self._partner(planes)
             if partner is not None and not info["xy_static"]:
-                sx = np.array([SIGN[self.dofs[i].direction] for i in planes["X"]])
-                sy = np.array([SIGN[self.dofs[i].direction] for i in partner])
-                xx = np.ix_(planes["X"], planes["X"])
-                yy = np.ix_(partner, partner)
-                same = all(
-                    np.allclose(a[xx], (sy[:, None] * sy[None, :]) * a[yy], rtol=1e-12, atol=0.0)
-                    for a in static
-                )
-                gxy = (sx[:, None] * sy[None, :]) * self.G[np.ix_(planes["X"], partner)]
-                gyx = (sy[:, None] * sx[None, :]) * self.G[np.ix_(partner, planes["X"])]
+                sx = sps.diags(np.array([SIGN[self.dofs[i].direction] for i in planes["X"]], dtype=float))
+                sy = sps.diags(np.array([SIGN[self.dofs[i].direction] for i in partner], dtype=float))
+                x = planes["X"]
+                same = all(_close(_block(a, x, x), sy @ _block(a, partner, partner) @ sy, 1e-12) for a in static)
+                gxy = (sx @ _block(gyro, x, partner) @ sy).tocsr()
+                gyx = (sy @ _block(gyro, partner, x) @ sx).tocsr()
                 gyro_ok = (
-                    not np.any(self.G[xx]) and not np.any(self.G[yy])
-                    and np.allclose(gxy, gxy.T, rtol=1e-12, atol=0.0) and np.allclose(gyx, -gxy, rtol=1e-12, atol=0.0)
+                    not _any(_block(gyro, x, x)) and not _any(_block(gyro, partner, partner))
+                    and _close(gxy, gxy.T, 1e-12) and _close(gyx, -gxy, 1e-12)
                 )
                 if same and gyro_ok:
                     info["isotropic"] = True
@@ -520,14 +695,14 @@ class FEModel:
             return None
         return np.array(out, dtype=int)
 
-    def _system(self, dofs: np.ndarray, gyro: np.ndarray | None = None, sign: float = 0.0) -> _Subsystem:
-        ix = np.ix_(dofs, dofs)
-        a0 = self.K[ix] + 1j * self.D[ix]
+    def _system(self, dofs: np.ndarray, gyro=None, sign: float = 0.0) -> _Subsystem:
+        part = {k: _block(a, dofs, dofs) for k, a in self._sparse.items()}
+        a0 = part["K"] + 1j * part["D"]
         if gyro is None:
-            a1 = 1j * (self.C[ix] + self.spin * self.G[ix])
+            a1 = 1j * (part["C"] + self.spin * part["G"])
         else:  # complex-coordinate system: i w C + sign w Omega Gp
-            a1 = 1j * self.C[ix] + sign * self.spin * gyro
-        return _Subsystem(dofs, a0, a1, -self.M[ix])
+            a1 = 1j * part["C"] + sign * self.spin * gyro
+        return _Subsystem(dofs, a0, a1, -part["M"], owner=self.name)
 
     @cached_property
     def _systems(self) -> dict[str, _Subsystem]:
@@ -562,17 +737,21 @@ class FEModel:
     def receptance(self, outputs: Sequence[int], inputs: Sequence[int], freqs: np.ndarray, method: str = "auto") -> np.ndarray:
         """Receptances ``(n_freq, n_out, n_in)`` between DOF indices.
 
-        ``method``: ``"banded"`` (default fast path: compiled banded LU per
-        line), ``"modal"`` (state-space modal superposition, exact with all
+        ``method``: ``"banded"`` (compiled banded LU per line, exact),
+        ``"projected"`` (rational Krylov projection, :mod:`spindlekit.fe.krylov`:
+        within ``1e-8`` of the largest response, checked against exact
+        solves), ``"modal"`` (state-space modal superposition, exact with all
         modes) or ``"direct"`` (dense solve per line, the reference).
+        ``"auto"`` takes the projection for systems of more than
+        :data:`PROJECTED_SIZE` DOFs and at least :data:`PROJECTED_LINES`
+        lines, else the banded solve.
         """
         freqs = np.asarray(freqs, dtype=float)
         if freqs.ndim != 1 or not np.all(np.isfinite(freqs)) or np.any(freqs < 0):
             raise ParameterError(f"FE model '{self.name}': freqs must be a 1-D array of finite frequencies >= 0 Hz")
-        method = "banded" if method == "auto" else method
-        if method not in ("banded", "modal", "direct"):
+        if method not in ("auto", "banded", "projected", "modal", "direct"):
             raise ParameterError(f"FE model '{self.name}': unknown FRF method {method!r}; use 'auto', 'banded', "
-                                 "'modal' or 'direct'")
+                                 "'projected', 'modal' or 'direct'")
         omegas = 2.0 * np.pi * freqs
         outputs, inputs = [int(o) for o in outputs], [int(i) for i in inputs]
         for o in outputs + inputs:
@@ -665,8 +844,9 @@ class FEModel:
             ``"x"``, ``"y"``, ``"rx"``, ``"ry"`` or ``"z"``; the input
             direction defaults to the output one.
         method
-            ``"auto"``/``"banded"``, ``"modal"`` or ``"direct"``; all agree to
-            round-off.
+            ``"auto"``, ``"banded"``, ``"projected"``, ``"modal"`` or
+            ``"direct"`` (see :meth:`receptance`); all but ``"projected"``
+            agree to round-off, which is within ``1e-8`` of the largest response.
         """
         output = self._resolve(output)
         input = output if input is None else self._resolve(input)
@@ -697,10 +877,22 @@ class FEModel:
                    units="SI", label=f"FE '{self.name}' at {self.speed_rpm:g} rpm")
 
     # modes ----------------------------------------------------------------
-    def modes(self, n: int | None = None) -> Modes:
-        """The ``n`` lowest modes (all by default), x and y modes both listed."""
-        if n is not None:
-            n = checks.integer_at_least(f"FE model '{self.name}'", "n", n, 1)
+    def modes(self, n: int | None = None, method: str = "auto") -> Modes:
+        """The ``n`` lowest modes (all by default), x and y modes both listed.
+
+        ``method``: ``"dense"`` solves the whole state-space eigenproblem of
+        each independent system (the reference; all modes); ``"sparse"``
+        finds the modes nearest 0 by shift-invert Arnoldi
+        (:mod:`spindlekit.fe.eigen`; needs ``n``); ``"auto"`` takes the
+        sparse solver for systems of more than :data:`SPARSE_MODES_SIZE` DOFs
+        when ``n`` is given. Both agree to round-off on the modes they share.
+        """
+        if method not in ("auto", "dense", "sparse"):
+            raise ParameterError(f"FE model '{self.name}': method must be 'auto', 'dense' or 'sparse', got {method!r}")
+        if n is not None and (isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1):
+            raise ParameterError(f"FE model '{self.name}': n must be a positive integer or None, got {n!r}")
+        if method == "sparse" and n is None:
+            raise ParameterError(f"FE model '{self.name}': method 'sparse' finds the lowest modes: give n")
         systems = self._systems
         values: list[complex] = []
         shapes: list[np.ndarray] = []
@@ -724,7 +916,7 @@ class FEModel:
             if systems["B"] is systems["F"]:
                 pairs = [("F", None, None)]
             for key, factor, kind in pairs:
-                lam, vec = physical(*systems[key].eigen())
+                lam, vec = physical(*systems[key].eigen(n, method))
                 for r in range(lam.size):
                     planar = [(1.0, 0.0, "x"), (0.0, 1.0, "y")] if factor is None else [(1.0, factor, kind)]
                     for cx, cy, label in planar:
@@ -737,7 +929,7 @@ class FEModel:
         for key, system in systems.items():
             if key in ("F", "B"):
                 continue
-            lam, vec = physical(*system.eigen())
+            lam, vec = physical(*system.eigen(n, method))
             for r in range(lam.size):
                 full = np.zeros(self.n_dofs, dtype=complex)
                 full[system.dofs] = vec[:, r]
@@ -829,9 +1021,15 @@ class FEModel:
         freqs = np.empty((speeds.size, n_modes))
         zeta = np.empty((speeds.size, n_modes))
         whirl = []
+        previous: dict[str, _Subsystem] = {}
         with reporting(owner, progress, "Campbell speeds") as report:
             for k, speed in enumerate(speeds):
-                modes = self.at_speed(speed).modes(n_modes)
+                model = self.at_speed(speed)
+                for key, system in model._systems.items():  # the sparse eigensolver starts from the last speed's modes
+                    source = previous.get(key) or previous.get("F") or previous.get("XY")
+                    system.warm = source.found if source is not None else None
+                modes = model.modes(n_modes)
+                previous = model._systems
                 freqs[k, : len(modes)] = modes.natural_frequencies
                 zeta[k, : len(modes)] = modes.damping_ratios
                 whirl.append(modes.whirl)
@@ -845,7 +1043,7 @@ class FEModel:
         e = np.zeros(self.n_dofs)
         e[i] = 1.0
         try:
-            return float(1.0 / np.linalg.solve(self.K, e)[i])
+            return float(1.0 / _solve(self._sparse["K"], e)[i])
         except np.linalg.LinAlgError:
             raise SingularModelError(f"FE model '{self.name}': the stiffness matrix is singular (a rigid-body mode "
                                      "or a mechanism); the static stiffness is zero") from None
@@ -872,15 +1070,16 @@ class FEModel:
         t = np.zeros((self.n_dofs, m_idx.size))
         t[m_idx, np.arange(m_idx.size)] = 1.0
         if s_idx.size:
-            t[s_idx] = -np.linalg.solve(self.K[np.ix_(s_idx, s_idx)], self.K[np.ix_(s_idx, m_idx)])
-        reduce = lambda a: t.T @ a @ t  # noqa: E731
+            k = self._sparse["K"]
+            t[s_idx] = -_solve(_block(k, s_idx, s_idx), _block(k, s_idx, m_idx).toarray())
+        reduce = lambda a: t.T @ (a @ t)  # noqa: E731
         port_dofs: dict[Port, dict[str, int]] = {}
         for k, i in enumerate(m_idx):
             for p, ds in self.port_dofs.items():
                 for d, j in ds.items():
                     if j == i:
                         port_dofs.setdefault(p, {})[d] = k
-        return FEModel(reduce(self.M), reduce(self.K), reduce(self.C), reduce(self.D), reduce(self.G),
+        return FEModel(*(reduce(self._sparse[k]) for k in "MKCDG"),
                        [self.dofs[i] for i in m_idx], port_dofs, self.speed_rpm, name=f"{self.name} (Guyan)",
                        assembly=self.assembly)
 

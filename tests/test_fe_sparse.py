@@ -1,0 +1,93 @@
+"""Sparse FE storage and the sparse shift-invert eigensolver against the dense reference."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from spindlekit.assemblies import maxmill
+from spindlekit.components import Bearing
+from spindlekit.errors import LimitError, ParameterError
+from spindlekit.fe import model as fe_model
+
+
+def cross_coupled(asm):
+    for name in ("rear_bearing", "front_bearing"):
+        k = asm[name].coefficients(0.0)[0][0, 0]
+        asm = asm.replace(name, Bearing(name, kxx=k, kyy=1.3 * k, kxy=0.1 * k, kyx=-0.1 * k, cxx=2000.0, cyy=2500.0,
+                                        cxy=200.0, cyx=-200.0, loss_factor=0.02))
+    return asm
+
+
+def mac(a: np.ndarray, b: np.ndarray) -> float:
+    return float(abs(np.vdot(a, b)) ** 2 / (np.vdot(a, a).real * np.vdot(b, b).real))
+
+
+@pytest.mark.parametrize("case, speed", [("isotropic", 0.0), ("isotropic", 20000.0), ("cross-coupled", 0.0),
+                                         ("cross-coupled", 20000.0)])
+def test_sparse_modes_are_the_dense_ones(case, speed):
+    asm = maxmill()
+    if case == "cross-coupled":
+        asm = cross_coupled(asm)
+    fe = asm.fe(speed_rpm=speed)
+    dense = fe.modes(10, method="dense")
+    sparse = fe.modes(10, method="sparse")
+    np.testing.assert_allclose(sparse.eigenvalues, dense.eigenvalues, rtol=1e-9)
+    assert sparse.whirl == dense.whirl
+    expected = {"isotropic": {"x", "y"} if speed == 0 else {"forward", "backward"}}.get(case)
+    if expected:
+        assert set(dense.whirl) == expected
+    for r in range(len(dense)):
+        if r + 1 < len(dense) and abs(dense.eigenvalues[r + 1] - dense.eigenvalues[r]) < 1e-6 * abs(dense.eigenvalues[r]):
+            continue  # a repeated mode (x and y at rest): any basis of its space is right
+        if r > 0 and abs(dense.eigenvalues[r] - dense.eigenvalues[r - 1]) < 1e-6 * abs(dense.eigenvalues[r]):
+            continue
+        assert mac(sparse.shapes[:, r], dense.shapes[:, r]) > 1 - 1e-9
+
+
+def test_large_models_stay_sparse_and_say_so_when_asked_for_dense():
+    asm = maxmill(element_length=0.0004)
+    fe = asm.fe()
+    assert fe.n_dofs > fe_model.DENSE_LIMIT
+    with pytest.raises(LimitError, match="matrices\\(sparse=True\\)"):
+        fe.K
+    with pytest.raises(LimitError, match="modes"):
+        fe.modes()
+    sparse = fe.matrices(sparse=True)
+    assert set(sparse) == set("MKCDG")
+    # memory linear in the size: non-zeros per DOF do not grow with the mesh
+    coarse = maxmill(element_length=0.002).fe().matrices(sparse=True)["K"]
+    assert sparse["K"].nnz / sparse["K"].shape[0] <= 1.05 * coarse.nnz / coarse.shape[0]
+    # the lowest modes converge to those of the coarser dense model's limit: 2000 elements against 400
+    fine = fe.natural_frequencies(4)
+    medium = maxmill(element_length=0.001).fe().natural_frequencies(4)
+    np.testing.assert_allclose(fine, medium, rtol=2e-4)
+    # the static stiffness by the sparse solve, converged in the mesh (to 1.4e-6 between 400 and 2000 elements)
+    assert fe.static_stiffness("tool.b") == pytest.approx(maxmill(element_length=0.002).fe()
+                                                             .static_stiffness("tool.b"), rel=1e-5)
+
+
+def test_modes_checks_its_arguments():
+    fe = maxmill().fe()
+    with pytest.raises(ParameterError, match="method"):
+        fe.modes(4, method="fast")
+    with pytest.raises(ParameterError, match="give n"):
+        fe.modes(method="sparse")
+    with pytest.raises(ParameterError, match="positive integer"):
+        fe.modes(0)
+
+
+@pytest.mark.parametrize("case, length, speed", [("isotropic", 0.010, 0.0), ("isotropic", 0.001, 18000.0),
+                                                 ("cross-coupled", 0.010, 18000.0)])
+def test_the_projected_sweep_is_the_banded_solve(case, length, speed):
+    asm = maxmill(element_length=length)
+    if case == "cross-coupled":
+        asm = cross_coupled(asm)
+    fe = asm.fe(speed_rpm=speed)
+    freqs = np.linspace(1.0, 6000.0, 1201)
+    points = [fe.index(asm.tool_tip, "x"), fe.index(asm.tool_tip, "y"), fe.index("holder.b", "x")]
+    exact = fe.receptance(points, points[:2], freqs, method="banded")
+    projected = fe.receptance(points, points[:2], freqs, method="projected")
+    assert np.abs(projected - exact).max() <= 1e-7 * np.abs(exact).max()
+    if case == "cross-coupled":  # non-symmetric: the cross receptances differ, and the projection keeps that
+        assert np.abs(exact[:, 0, 1] - exact[:, 1, 0]).max() > 1e-3 * np.abs(exact).max()
