@@ -50,7 +50,7 @@ def factor(matrix: sps.csr_matrix, ordering: tuple[np.ndarray, int, int] | None 
         raise SingularModelError("the dynamic stiffness at the shift is singular")
 
     def solve(b: np.ndarray) -> np.ndarray:
-        x, status = sla.lapack.zgbtrs(lu, kl, ku, b[order], pivots)
+        x, _ = sla.lapack.zgbtrs(lu, kl, ku, b[order], pivots)
         out = np.empty_like(x)
         out[order] = x
         return out
