@@ -55,7 +55,7 @@ DENSE_LIMIT = 3000
 #: Largest system (DOFs) whose whole state-space eigenproblem is solved dense (all modes; about 5 s at 1000).
 DENSE_EIGEN_LIMIT = 1000
 #: Subsystems larger than this (DOFs) take their lowest modes from the sparse eigensolver when a number is asked.
-SPARSE_MODES_SIZE = 400
+SPARSE_MODES_SIZE = 100
 #: Extra eigenvalues asked of the sparse eigensolver per system (it returns both halves of the spectrum).
 SPARSE_MODES_MARGIN = 8
 #: The automatic FRF method projects (rational Krylov) systems larger than this (DOFs) over at least PROJECTED_LINES.
