@@ -6,7 +6,7 @@ spindle meshed finer and finer (``maxmill(element_length=...)``: about 200,
 
 - ``fe.modes(6)`` at rest and at 15000 rpm, and a Campbell diagram of the 8
   lowest modes over 16 speeds (0-30000 rpm), by the sparse eigensolver
-  (``method="auto"`` picks it above 100 DOFs per system);
+  (``method="auto"`` picks it above 400 DOFs per system);
 - the baseline in the same run, the dense state-space eigen-decomposition
   (``method="dense"``, all modes) on the sizes it can do, and the largest
   relative difference of the eigenvalues both find;

@@ -55,7 +55,7 @@ DENSE_LIMIT = 3000
 #: Largest system (DOFs) whose whole state-space eigenproblem is solved dense (all modes; about 5 s at 1000).
 DENSE_EIGEN_LIMIT = 1000
 #: Subsystems larger than this (DOFs) take their lowest modes from the sparse eigensolver when a number is asked.
-SPARSE_MODES_SIZE = 100
+SPARSE_MODES_SIZE = 400
 #: Extra eigenvalues asked of the sparse eigensolver per system (it returns both halves of the spectrum).
 SPARSE_MODES_MARGIN = 8
 #: The automatic FRF method projects (rational Krylov) systems larger than this (DOFs) over at least PROJECTED_LINES.
@@ -236,7 +236,12 @@ class _Subsystem:
         try:
             self.found = nearest_eigenpairs(k, b, m, count, start=self.warm)
         except SingularModelError:
-            # a free (unsupported) model: shift off the rigid-body modes at 0
+            if self.size <= DENSE_LIMIT:
+                # a free (unsupported) model: its rigid-body modes are a defective cluster at 0 that spoils
+                # shift-invert near 0; the dense decomposition is exact
+                lam, right, _ = self.state_space_modes()
+                return lam, right
+            # too large for the dense path: shift off the rigid-body modes at 0
             scale = np.sqrt(abs(k.diagonal()).max() / max(abs(m.diagonal()).max(), 1e-300))
             self.found = nearest_eigenpairs(k, b, m, count, shift=-1e-6 * scale, start=self.warm)
         return self.found
