@@ -91,3 +91,19 @@ def test_the_projected_sweep_is_the_banded_solve(case, length, speed):
     assert np.abs(projected - exact).max() <= 1e-7 * np.abs(exact).max()
     if case == "cross-coupled":  # non-symmetric: the cross receptances differ, and the projection keeps that
         assert np.abs(exact[:, 0, 1] - exact[:, 1, 0]).max() > 1e-3 * np.abs(exact).max()
+
+
+@pytest.mark.parametrize("first", ["modes", "frf"])
+def test_a_cross_coupled_model_gives_the_same_receptance_whatever_ran_before(first):
+    # the coupled x-y block of a cross-coupled rotor is gathered in a non-canonical order; counting the non-zeros
+    # of its imaginary part once reordered the hysteretic stiffness of the block itself
+    asm = cross_coupled(maxmill())
+    fe = asm.fe(speed_rpm=20000.0)
+    freqs = np.linspace(200.0, 5000.0, 121)
+    tip = asm.tool_tip
+    if first == "modes":
+        fe.modes(6)
+    banded = fe.frf(tip, freqs=freqs, method="banded").values
+    reference = asm.fe(speed_rpm=20000.0).frf(tip, freqs=freqs, method="direct").values
+    np.testing.assert_allclose(banded, reference, rtol=1e-9, atol=1e-9 * np.abs(reference).max())
+    np.testing.assert_allclose(fe.frf(tip, freqs=freqs, method="direct").values, reference, rtol=1e-12)

@@ -193,7 +193,7 @@ class _Subsystem:
 
     def __init__(self, dofs: np.ndarray, a0, a1, a2, owner: str = "model"):
         self.dofs = dofs
-        self.sparse = [sps.csr_matrix(a, dtype=complex) for a in (a0, a1, a2)]
+        self.sparse = [_canonical(a) for a in (a0, a1, a2)]
         self.local = {int(d): k for k, d in enumerate(dofs)}
         self.owner = owner
         #: eigenpairs of a nearby system to start the sparse eigensolver from (a Campbell diagram's previous speed)
@@ -253,7 +253,7 @@ class _Subsystem:
         ``None`` for a damped system, whose dynamic stiffness is regular at every real frequency.
         """
         viscous = self.sparse[1].imag  # C + Omega G (or C in complex coordinates); G is skew
-        if self.sparse[0].imag.count_nonzero() or (viscous + viscous.T).count_nonzero():
+        if np.any(self.sparse[0].data.imag != 0) or (viscous + viscous.T).count_nonzero():
             return None
         if self.size > DENSE_LIMIT:
             return None  # too large for all its modes: the solve's own finiteness check reports a singular line
@@ -406,6 +406,19 @@ def _solve(a: sps.spmatrix, b: np.ndarray) -> np.ndarray:
 
 def _block(a: sps.csr_matrix, rows: np.ndarray, cols: np.ndarray) -> sps.csr_matrix:
     return a[rows][:, cols]
+
+
+def _canonical(a) -> sps.csr_matrix:
+    """A complex CSR copy in canonical form (sorted indices, no duplicates).
+
+    The real and imaginary parts of a complex sparse matrix (``.real``,
+    ``.imag``) share its data; scipy canonicalises a matrix in place when it
+    counts or sums it, which on such a part of a non-canonical matrix would
+    reorder the data of the matrix itself.
+    """
+    out = sps.csr_matrix(a, dtype=complex, copy=True)
+    out.sum_duplicates()
+    return out
 
 
 def _any(a: sps.spmatrix) -> bool:
