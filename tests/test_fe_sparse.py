@@ -8,6 +8,7 @@ import pytest
 from spindlekit.assemblies import maxmill
 from spindlekit.components import Bearing
 from spindlekit.errors import LimitError, ParameterError
+from spindlekit.fe import krylov
 from spindlekit.fe import model as fe_model
 
 
@@ -79,7 +80,14 @@ def test_modes_checks_its_arguments():
 
 @pytest.mark.parametrize("case, length, speed", [("isotropic", 0.010, 0.0), ("isotropic", 0.001, 18000.0),
                                                  ("cross-coupled", 0.010, 18000.0)])
-def test_the_projected_sweep_is_the_banded_solve(case, length, speed):
+def test_the_projected_sweep_is_the_banded_solve(case, length, speed, monkeypatch):
+    returned = []
+
+    def recorded(*args, **kwargs):
+        returned.append(krylov.projected_sweep(*args, **kwargs))
+        return returned[-1]
+
+    monkeypatch.setattr(fe_model, "projected_sweep", recorded)
     asm = maxmill(element_length=length)
     if case == "cross-coupled":
         asm = cross_coupled(asm)
@@ -89,6 +97,7 @@ def test_the_projected_sweep_is_the_banded_solve(case, length, speed):
     exact = fe.receptance(points, points[:2], freqs, method="banded")
     projected = fe.receptance(points, points[:2], freqs, method="projected")
     assert np.abs(projected - exact).max() <= 1e-7 * np.abs(exact).max()
+    assert returned and all(r is not None for r in returned)  # the projection itself, not the exact fallback
     if case == "cross-coupled":  # non-symmetric: the cross receptances differ, and the projection keeps that
         assert np.abs(exact[:, 0, 1] - exact[:, 1, 0]).max() > 1e-3 * np.abs(exact).max()
 
@@ -107,3 +116,23 @@ def test_a_cross_coupled_model_gives_the_same_receptance_whatever_ran_before(fir
     reference = asm.fe(speed_rpm=20000.0).frf(tip, freqs=freqs, method="direct").values
     np.testing.assert_allclose(banded, reference, rtol=1e-9, atol=1e-9 * np.abs(reference).max())
     np.testing.assert_allclose(fe.frf(tip, freqs=freqs, method="direct").values, reference, rtol=1e-12)
+
+
+def test_a_sweep_the_projection_cannot_resolve_is_solved_line_by_line():
+    # a free-free beam: its rigid-body modes at 0 Hz keep the projection from converging; the sweep is then
+    # solved exactly at every line rather than returned with the projection's error
+    import spindlekit as sk
+    from spindlekit.components import STEEL, BeamSegment
+
+    beam = BeamSegment("free", 0.1, 0.03, 0.01, STEEL.replace(loss_factor=0.01), elements=160)
+    asm = sk.Assembly("free-free")
+    asm.add(beam)
+    fe = asm.fe(require_support=False)
+    system = next(iter(fe._systems.values()))
+    freqs = np.linspace(1.0, 20000.0, 801)
+    omegas = 2 * np.pi * freqs
+    dofs = [system.local[fe.index(beam.a, "x")], system.local[fe.index(beam.b, "x")]]
+    assert krylov.projected_sweep(*system.sparse, omegas, np.array(dofs), np.array(dofs)) is None
+    points = [fe.index(beam.a, "x"), fe.index(beam.b, "x")]
+    exact = fe.receptance(points, points, freqs, method="banded")
+    np.testing.assert_allclose(fe.receptance(points, points, freqs, method="projected"), exact, rtol=1e-12)

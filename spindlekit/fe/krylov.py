@@ -41,14 +41,17 @@ TOLERANCE = 1e-8
 #: Lines spread over the band to start from, and most lines added per round.
 START_POINTS = 8
 POINTS_PER_ROUND = 6
-#: At most this many interpolation lines (then the estimate is logged and the sweep returned).
-MAX_POINTS = 400
+#: The projection pays only while its basis stays small beside the sweep: it gives up (and the caller solves
+#: every line exactly) past this many basis vectors or once it has solved this fraction of the lines exactly.
+MAX_BASIS = 240
+MAX_LINE_FRACTION = 0.125
 
 
 def projected_sweep(a0, a1, a2, omegas: np.ndarray, inputs: np.ndarray, outputs: np.ndarray,
-                    tolerance: float = TOLERANCE) -> np.ndarray:
+                    tolerance: float = TOLERANCE) -> np.ndarray | None:
     """Responses ``(n_freq, n_out, n_in)`` of ``Z(w) = A0 + w A1 + w^2 A2`` (sparse) at DOFs ``outputs`` to unit
-    loads at DOFs ``inputs``, by rational Krylov projection refined until the error is below ``tolerance``.
+    loads at DOFs ``inputs``, by rational Krylov projection refined until the error is below ``tolerance``;
+    ``None`` where the projection does not pay (see :data:`MAX_BASIS`): never a response less accurate than that.
 
     The error is measured, not estimated: each round solves the full model
     exactly at the lines where the projected responses changed most since
@@ -104,13 +107,14 @@ def _sweep(a0, a1, a2, omegas: np.ndarray, inputs: np.ndarray, outputs: np.ndarr
                      error, change.max() / scale if change is not None else np.inf)
         if change is not None and error <= tolerance and change.max() <= tolerance * scale:
             return response
-        if len(chosen) >= MAX_POINTS:
-            logger.warning("projected sweep: error %.2e after %d lines exceeds %.0e", error, len(chosen), tolerance)
-            return response
+        if basis.shape[1] >= MAX_BASIS or len(chosen) >= MAX_LINE_FRACTION * omegas.size:
+            logger.info("projected sweep: error %.2e after %d exact lines (basis %d); solving every line instead",
+                        error, len(chosen), basis.shape[1])
+            return None
         indicator = change if change is not None else np.abs(response).max(axis=(1, 2))
         lines = _spread_maxima(indicator, chosen, POINTS_PER_ROUND)
         if not lines:
-            return response
+            return None
         previous = response
 
 

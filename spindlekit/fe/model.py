@@ -257,6 +257,16 @@ class _Subsystem:
             return None
         if self.size > DENSE_LIMIT:
             return None  # too large for all its modes: the solve's own finiteness check reports a singular line
+        k, m = self.sparse[0].real, -self.sparse[2].real
+        if self.sparse[1].count_nonzero() == 0 and _close(k, k.T, 1e-12):
+            # K v = w^2 M v, symmetric: a real symmetric problem of half the size, far cheaper than the state space
+            try:
+                squares = sla.eigh(k.toarray(), m.toarray(), eigvals_only=True)
+            except np.linalg.LinAlgError:  # a massless DOF: M is singular
+                pass
+            else:
+                natural = np.sqrt(np.abs(squares))
+                return np.unique(natural[natural > 0])
         lam, _ = self.eigen()
         return np.unique(np.abs(lam.imag[lam.imag > 0]))
 
@@ -280,7 +290,10 @@ class _Subsystem:
         if method == "auto":
             method = "projected" if self.size > PROJECTED_SIZE and omegas.size >= PROJECTED_LINES else "banded"
         if method == "projected":
-            return projected_sweep(*self.sparse, omegas, np.array(inputs), np.array(outputs))
+            projected = projected_sweep(*self.sparse, omegas, np.array(inputs), np.array(outputs))
+            if projected is not None:
+                return projected
+            method = "banded"  # the projection did not pay here: every line exactly
         if method == "banded":
             return self.banded.solve(omegas, np.array(inputs), np.array(outputs))
         if method == "direct":
