@@ -31,6 +31,15 @@ class Absorber(Component):
     Ports
     -----
     a : where it is attached; must be connected
+
+    Examples
+    --------
+    On a rigid base it rings at ``sqrt(k / m) / 2 pi`` with ``zeta = c / (2 sqrt(k m))``:
+
+    >>> from spindlekit.components import Absorber
+    >>> tmd = Absorber("tmd", mass=0.5, stiffness=2e6, damping=50.0)
+    >>> print(f"{tmd.natural_frequency:.2f} Hz, zeta = {tmd.damping_ratio:.3f}")    # 2000 rad/s
+    318.31 Hz, zeta = 0.025
     """
 
     kind = "Absorber"

@@ -32,6 +32,24 @@ class Controller:
     """A linear feedback law from the sensed displacement (and velocity) to the control force.
 
     Subclasses define :meth:`state_space`.
+
+    Examples
+    --------
+    A law of one's own: a pure spring ``F = -k x`` (no states; ``D = [-k, 0]``),
+    whose dynamic stiffness is ``k`` at every frequency, as that of a PD
+    controller without derivative gain:
+
+    >>> import numpy as np
+    >>> from spindlekit.components import Controller, PDController
+    >>> class Spring(Controller):
+    ...     def __init__(self, k):
+    ...         self.k = k
+    ...     def state_space(self):
+    ...         return np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((1, 0)), np.array([[-self.k, 0.0]])
+    >>> Spring(5e6).stiffness([0.0, 800.0]).real
+    array([5000000., 5000000.])
+    >>> bool(np.allclose(Spring(5e6).stiffness(800.0), PDController(proportional=5e6).stiffness(800.0)))
+    True
     """
 
     def state_space(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -138,6 +156,25 @@ class Actuator(Component):
     -----
     a : where the force acts and the displacement is sensed; must be connected
     housing : the stationary side; ground when left unconnected
+
+    Examples
+    --------
+    Proportional control at the tip of a clamped tool adds ``k_p`` to its
+    static stiffness (the FE model leaves the actuator out; the closed loop
+    adds it):
+
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import Actuator, BeamSegment, Clamp, PDController
+    >>> from spindlekit.design import closed_loop_frf
+    >>> asm = sk.Assembly("tool")
+    >>> tool = BeamSegment("tool", 0.1, 0.012, elements=10)
+    >>> collet = asm.connect(Clamp("collet").a, tool.a)
+    >>> asm.tool_tip = tool.b
+    >>> passive = asm.fe().static_stiffness(tool.b)
+    >>> magnet = asm.connect(Actuator("magnet", PDController(proportional=1e5)).a, tool.b)
+    >>> h = closed_loop_frf(asm, [0.0])                    # x and y at the tool tip, at 0 Hz
+    >>> print(f"{1 / h.values[0, 0, 0].real - passive:.1f} N/m")
+    100000.0 N/m
     """
 
     kind = "Actuator"

@@ -47,6 +47,22 @@ class Section:
 
     ``shear_coefficient`` is ``math.inf`` for no shear deformation (the
     Euler-Bernoulli limit).
+
+    Examples
+    --------
+    One element clamped at its first node: the Timoshenko element is exact
+    in statics, so its tip compliance is ``L^3 / (3 E I) + L / (kappa G A)``:
+
+    >>> import numpy as np
+    >>> from spindlekit.components import STEEL, Section
+    >>> shank = Section.of("shank", outer_diameter=0.02, inner_diameter=0.0, material=STEEL)
+    >>> L = 0.05
+    >>> K = shank.element_matrices(np.array([L]))["K"][0]     # DOFs x, y, rx, ry at each end
+    >>> tip = np.linalg.inv(K[4:, 4:])[0, 0]
+    >>> exact = L**3 / (3 * STEEL.youngs_modulus * shank.second_moment) + L / (
+    ...     shank.shear_coefficient * STEEL.shear_modulus * shank.area)
+    >>> print(f"{tip:.6e} {exact:.6e} m/N")
+    2.748581e-08 2.748581e-08 m/N
     """
 
     outer_diameter: float
@@ -180,6 +196,18 @@ class TaperedSection:
     :func:`spindlekit.symbolic.tapered_timoshenko`). The interpolation's
     shear parameter and, by default, Cowper's shear coefficient are those of
     the element's mean section and middle diameters.
+
+    Examples
+    --------
+    A solid cone from 40 to 20 mm: its mean area is ``pi (d0^2 + d0 d1 + d1^2) / 12``:
+
+    >>> import math
+    >>> from spindlekit.components import STEEL, TaperedSection
+    >>> cone = TaperedSection.of("cone", outer=(0.04, 0.02), inner=(0.0, 0.0), material=STEEL)
+    >>> print(f"{cone.mean_area:.6e} {math.pi * (0.04**2 + 0.04 * 0.02 + 0.02**2) / 12:.6e} m2")
+    7.330383e-04 7.330383e-04 m2
+    >>> cone.section_at(0.5).outer_diameter
+    0.03
     """
 
     outer: tuple[float, float]

@@ -50,7 +50,21 @@ def radial_stiffness_from_geometry(balls: int, ball_diameter: float, contact_ang
 
 @dataclass(frozen=True)
 class BearingGeometry:
-    """Geometry and preload of an angular-contact ball bearing."""
+    """Geometry and preload of an angular-contact ball bearing.
+
+    Examples
+    --------
+    What :meth:`Bearing.from_geometry` keeps; its axial stiffness is
+    ``2 tan^2(alpha)`` times the radial one:
+
+    >>> import math
+    >>> from spindlekit.components import Bearing
+    >>> front = Bearing.from_geometry("front", balls=20, ball_diameter=9e-3, contact_angle_deg=25.0, preload=500.0)
+    >>> front.geometry
+    BearingGeometry(balls=20, ball_diameter=0.009, contact_angle_deg=25.0, preload=500.0)
+    >>> round(front.axial_stiffness / front.stiffness, 6), round(2 * math.tan(math.radians(25.0)) ** 2, 6)
+    (0.434886, 0.434886)
+    """
 
     balls: int
     ball_diameter: float

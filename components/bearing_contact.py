@@ -67,6 +67,29 @@ class BallContact:
         delta_p, m.
     cage_ratio
         omega_cage / Omega = r / (R + r).
+
+    Examples
+    --------
+    With no clearance, the linearised contact is the bearing's linear
+    stiffness (thesis eq. 3.15); the balls pass at ``N_b r / (R + r)`` times
+    the shaft frequency:
+
+    >>> from spindlekit.components import BallContact, Bearing
+    >>> front = Bearing.from_geometry("front", balls=20, ball_diameter=9e-3, contact_angle_deg=25.0, preload=500.0,
+    ...                               radial_clearance=0.0, inner_race_radius=0.0375)
+    >>> contact = BallContact.from_bearing(front)
+    >>> print(f"{contact.stiffness():.5e} {front.stiffness:.5e} N/m")
+    2.35982e+08 2.35982e+08 N/m
+    >>> r, R = 0.0375, 0.0375 + 9e-3
+    >>> print(f"{contact.ball_passing_frequency(12000.0):.2f} Hz, {20 * r / (R + r) * 12000 / 60:.2f} Hz")
+    1785.71 Hz, 1785.71 Hz
+
+    A 20 um clearance is more than the preload's approach: the centred shaft
+    floats free.
+
+    >>> loose = BallContact.from_bearing(front.replace(radial_clearance=20e-6))
+    >>> loose.rest_approach < 0, loose.stiffness()
+    (True, 0.0)
     """
 
     name: str
@@ -141,6 +164,26 @@ class HertzianContactForce(NonlinearForce):
     :meth:`force` is the contact force minus that linear part. The compiled
     kernel and the FMU's C model evaluate the same law natively
     (:meth:`kernel_form`, :meth:`c_form`).
+
+    Examples
+    --------
+    Inside a clearance no ball touches, so the law cancels the linear spring
+    the structure carries: it returns ``+k x``. Without clearance it is
+    the Hertzian nonlinearity only, of second order in the motion:
+
+    >>> import numpy as np
+    >>> from spindlekit.components import BallContact, Bearing, HertzianContactForce
+    >>> def law(clearance):
+    ...     b = Bearing.from_geometry("front", 20, 9e-3, 25.0, 500.0, radial_clearance=clearance,
+    ...                               inner_race_radius=0.0375)
+    ...     return HertzianContactForce(b, BallContact.from_bearing(b), (b.stiffness, b.stiffness)), b.stiffness
+    >>> loose, k = law(20e-6)
+    >>> x = np.array([1e-6, 0.0])                                        # 1 um in x
+    >>> print(f"{loose.force(x, np.zeros(2), 0.0, 0.0)[0]:.3f} N, k x = {k * 1e-6:.3f} N")
+    235.982 N, k x = 235.982 N
+    >>> tight, k = law(0.0)
+    >>> bool(abs(tight.force(x, np.zeros(2), 0.0, 0.0)[0]) < 0.01 * k * 1e-6)
+    True
     """
 
     def __init__(self, bearing: Bearing, contact: BallContact, linear_stiffness: tuple[float, float]):

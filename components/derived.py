@@ -87,6 +87,27 @@ class DerivedSegment(Component):
     There is no closed form of a derived element: receptance coupling uses
     its FE substructure. When the element stores energy in every motion (an
     elastic foundation), the segment supports the structure by itself.
+
+    Examples
+    --------
+    The derived Euler-Bernoulli element, pinned at both ends: the first
+    frequency is ``(pi / 2 L^2) sqrt(EI / rhoA)``:
+
+    >>> import math
+    >>> import spindlekit as sk
+    >>> from spindlekit import symbolic
+    >>> from spindlekit.components import STEEL, Clamp, DerivedSegment
+    >>> element = symbolic.numeric(symbolic.euler_bernoulli())
+    >>> element.arguments
+    ('L', 'EI', 'P', 'rhoA')
+    >>> d, L = 0.01, 0.5
+    >>> EI, rhoA = STEEL.youngs_modulus * math.pi * d**4 / 64, STEEL.density * math.pi * d**2 / 4
+    >>> asm = sk.Assembly("pinned")
+    >>> beam = DerivedSegment("beam", L, element, {"EI": EI, "P": 0.0, "rhoA": rhoA}, outer_diameter=d, elements=20)
+    >>> left = asm.connect(Clamp("left", ("x", "y")).a, beam.a)
+    >>> right = asm.connect(Clamp("right", ("x", "y")).a, beam.b)
+    >>> print(f"{asm.fe().natural_frequencies(1)[0]:.3f} Hz, {math.pi / (2 * L**2) * math.sqrt(EI / rhoA):.3f} Hz")
+    81.245 Hz, 81.245 Hz
     """
 
     kind = "DerivedSegment"

@@ -34,6 +34,20 @@ class RigidDisk(Component):
     Ports
     -----
     a : where it sits; must be connected
+
+    Examples
+    --------
+    A steel pulley 50 mm long, 100/40 mm: ``m = rho pi (D^2 - d^2) L / 4`` and
+    ``Ip = m (D^2 + d^2) / 8``:
+
+    >>> import math
+    >>> from spindlekit.components import STEEL, RigidDisk
+    >>> pulley = RigidDisk.from_dimensions("pulley", length=0.05, outer_diameter=0.1, inner_diameter=0.04)
+    >>> mass = STEEL.density * math.pi * (0.1**2 - 0.04**2) * 0.05 / 4
+    >>> print(f"{pulley.mass:.4f} kg ({mass:.4f}), Ip {pulley.polar_inertia / (mass * (0.1**2 + 0.04**2) / 8):.6f}")
+    2.5895 kg (2.5895), Ip 1.000000
+    >>> bool(pulley.polar_inertia <= 2 * pulley.diametral_inertia)
+    True
     """
 
     kind = "RigidDisk"

@@ -24,6 +24,15 @@ class Material:
     loss_factor
         Structural (hysteretic) loss factor eta: in the frequency domain the
         modulus is E (1 + i eta). Zero by default.
+
+    Examples
+    --------
+    >>> from spindlekit.components import STEEL, Material
+    >>> aluminium = Material("aluminium", youngs_modulus=70e9, density=2700.0, poisson_ratio=0.33)
+    >>> print(f"G = E / (2 (1 + nu)) = {aluminium.shear_modulus / 1e9:.2f} GPa")
+    G = E / (2 (1 + nu)) = 26.32 GPa
+    >>> STEEL.replace(loss_factor=0.01)
+    Material('steel', E=2.1e+11 Pa, rho=7850 kg/m3, nu=0.3, loss_factor=0.01)
     """
 
     name: str

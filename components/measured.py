@@ -61,6 +61,36 @@ class MeasuredReceptance(Component):
     and a direct receptance (``h``, ``p``) must have a non-positive imaginary
     part on most lines (a passive structure with the ``exp(i w t)``
     convention); a positive one means conjugated data or a cross FRF.
+
+    Examples
+    --------
+    "Measure" a spindle's nose by its FE model, couple a tool to the data,
+    and get the tool tip of the whole assembly's FE model back:
+
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp, MeasuredReceptance
+    >>> steel = STEEL.replace(loss_factor=0.02)
+    >>> def spindle():
+    ...     asm = sk.Assembly("spindle")
+    ...     shaft = BeamSegment("shaft", 0.3, 0.06, 0.03, material=steel, elements=15)
+    ...     asm.connect(Clamp("housing").a, shaft.a)
+    ...     return asm, shaft
+    >>> freqs = np.linspace(10.0, 4000.0, 400)
+    >>> asm, shaft = spindle()
+    >>> tap = asm.fe().frf_matrix([(shaft.b, "x"), (shaft.b, "ry")], freqs=freqs)
+    >>> nose = MeasuredReceptance("nose", tap.pair(0, 0), tap.pair(0, 1), tap.pair(1, 0), tap.pair(1, 1))
+    >>> nose
+    MeasuredReceptance('nose', 400 lines 10-4000 Hz)
+    >>> coupled = sk.Assembly("on the data")
+    >>> tool = BeamSegment("tool", 0.08, 0.016, material=steel, elements=8)
+    >>> fit = coupled.connect(nose.b, tool.a)
+    >>> h = coupled.rcsa(substructures="fe").frf(tool.b, freqs=freqs)
+    >>> full, shaft = spindle()
+    >>> fit = full.connect(shaft.b, BeamSegment("tool", 0.08, 0.016, material=steel, elements=8).a)
+    >>> reference = full.fe().frf("tool.b", freqs=freqs)
+    >>> bool(np.max(np.abs(h.values - reference.values)) < 1e-8 * np.max(np.abs(reference.values)))
+    True
     """
 
     kind = "MeasuredReceptance"
