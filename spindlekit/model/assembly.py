@@ -27,7 +27,25 @@ _MODEL_BUILDERS: dict[str, Callable[..., Any]] = {}
 
 
 def register_model_builder(name: str, builder: Callable[..., Any]) -> None:
-    """Make ``builder(assembly, **options)`` the model that ``Assembly.model(name)`` builds."""
+    """Make ``builder(assembly, **options)`` the model that ``Assembly.model(name)`` builds.
+
+    Examples
+    --------
+    An extension's model, here the total mass of the parts (a steel bar
+    20 mm across and 0.1 m long: ``rho pi d^2 L / 4``):
+
+    >>> import math
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> from spindlekit.model import register_model_builder
+    >>> def weight(assembly):
+    ...     return sum(c.mass for c in assembly.components.values() if c.carries_mass)
+    >>> register_model_builder("weight", weight)
+    >>> asm = sk.Assembly("bar")
+    >>> fixed = asm.connect(Clamp("wall").a, BeamSegment("bar", 0.1, 0.02).a)
+    >>> print(f"{asm.model('weight'):.4f} kg, {STEEL.density * math.pi * 0.02**2 / 4 * 0.1:.4f} kg")
+    0.2466 kg, 0.2466 kg
+    """
     _MODEL_BUILDERS[name] = builder
 
 
@@ -40,6 +58,24 @@ class Connection:
     ``inner`` (an ``a`` end) lies ``overlap`` behind the port ``outer`` (a
     ``b`` end), and the two continua share that length, tied rigidly at every
     node or through the joint's interface layer.
+
+    Examples
+    --------
+    A tool inserted 30 mm into its holder: the tool's free end lies at
+    ``80 + 100 - 30`` mm from the holder's rear end.
+
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import BeamSegment
+    >>> asm = sk.Assembly("holder and tool")
+    >>> holder = BeamSegment("holder", 0.08, 0.04, 0.012, elements=8)
+    >>> tool = BeamSegment("tool", 0.1, 0.012, elements=10)
+    >>> fit = asm.connect(holder.b, tool.a, overlap=0.03, name="tool/holder")
+    >>> fit.label
+    "connection 'tool/holder' holder.b -- tool.a (rigid)"
+    >>> fit.outer, fit.inner
+    (<Port holder.b>, <Port tool.a>)
+    >>> round(asm.layout()[tool.b], 6)
+    0.15
     """
 
     first: Port

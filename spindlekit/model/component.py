@@ -61,6 +61,36 @@ class Component:
     name
         Component name, unique within an assembly; no ``.`` (it separates
         component and port in ``"component.port"``).
+
+    Examples
+    --------
+    A component of one's own, a steady rest (a radial spring to ground): it
+    plays two roles, FE matrices and support, and works wherever the
+    built-in ones do. On a clamped tool the springs add up:
+
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import BeamSegment, Clamp
+    >>> class Steady(sk.Component):
+    ...     def __init__(self, name, stiffness):
+    ...         super().__init__(name)
+    ...         self.stiffness = stiffness
+    ...         self.a = self._port("a", required=True)
+    ...     def parameters(self):
+    ...         return {"name": self.name, "stiffness": self.stiffness}
+    ...     def grounds(self, connected):
+    ...         return True
+    ...     def stamp(self, builder):
+    ...         builder.spring(self.a, None, ["x", "y"], stiffness=np.full(2, self.stiffness))
+    >>> asm = sk.Assembly("tool on a steady")
+    >>> tool = BeamSegment("tool", 0.1, 0.012, elements=10)
+    >>> collet = asm.connect(Clamp("collet").a, tool.a)
+    >>> alone = asm.fe().static_stiffness(tool.b)
+    >>> rest = asm.connect(Steady("rest", 2e5).a, tool.b)
+    >>> print(f"{asm.fe().static_stiffness(tool.b) - alone:.1f} N/m")
+    200000.0 N/m
+    >>> Steady("rest", 2e5).replace(stiffness=3e5)
+    Steady('rest', stiffness=300000.0)
     """
 
     #: How messages name the kind of component; by default the class name.

@@ -26,6 +26,23 @@ class Layout(Mapping[Port, float]):
 
     A read-only mapping ``port -> z``. Build it with
     :meth:`Assembly.layout() <spindlekit.model.assembly.Assembly.layout>`.
+
+    Examples
+    --------
+    A shaft on two bearings: the bearing at the 0.2 m station sits at
+    z = 0.2 m, and the layout holds every port, station ports included:
+
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import BeamSegment, Bearing
+    >>> asm = sk.Assembly("shaft")
+    >>> shaft = BeamSegment("shaft", 0.3, 0.05, elements=10)
+    >>> rear = asm.connect(Bearing("rear", 1e8).shaft, shaft.a)
+    >>> front = asm.connect(Bearing("front", 1e8).shaft, shaft.station(0.2))
+    >>> layout = asm.layout()
+    >>> round(layout[asm["front"].shaft], 6), round(layout.z(shaft.b), 6)
+    (0.2, 0.3)
+    >>> [c.name for c in layout.continua_at(0.25)], layout.shaft_diameter(shaft.b)
+    (['shaft'], 0.05)
     """
 
     def __init__(self, name: str, origins: Mapping[str, float], components: Mapping[str, "Component"]):

@@ -28,6 +28,15 @@ class Port:
     required
         Whether the assembly must connect the port (a bearing's shaft side
         must be; a beam end may stay free).
+
+    Examples
+    --------
+    >>> from spindlekit.components import BeamSegment
+    >>> tool = BeamSegment("tool", 0.1, 0.012)
+    >>> tool.b, tool.b.label, tool.b.offset
+    (<Port tool.b>, 'tool.b', 0.1)
+    >>> tool.station(0.04).offset                # a station port, 40 mm from end a
+    0.04
     """
 
     __slots__ = ("component", "name", "offset", "required")

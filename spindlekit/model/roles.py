@@ -31,6 +31,16 @@ class Stretch:
 
     ``outer`` and ``inner`` are the diameters (m) at the start and the end of
     the stretch; equal values make it uniform.
+
+    Examples
+    --------
+    A holder cone from 70 to 50 mm over 50 mm is 60 mm across half-way:
+
+    >>> from spindlekit.components import BeamSegment
+    >>> cone = BeamSegment("nose", 0.05, outer_diameter=(0.07, 0.05), inner_diameter=0.02)
+    >>> (stretch,) = cone.continuum().stretches
+    >>> stretch.uniform, round(stretch.outer_at(0.025), 6), stretch.inner_at(0.025)
+    (False, 0.06, 0.02)
     """
 
     start: float
@@ -75,6 +85,17 @@ class Continuum:
         The section along the length, rear to front, covering ``[0, length]``.
     rotating
         Whether it spins with the rotor.
+
+    Examples
+    --------
+    A stepped shaft is one continuum of two stretches; the mesher puts an
+    element boundary at the step and sees the larger diameter there:
+
+    >>> from spindlekit.components import Shaft
+    >>> shaft = Shaft("shaft", [(0.1, 0.05), (0.1, 0.03)])
+    >>> body = shaft.continuum()
+    >>> body.length, body.breakpoints(), body.outer_diameter(0.1)
+    (0.2, [0.0, 0.1, 0.2], 0.05)
     """
 
     length: float
@@ -140,6 +161,29 @@ class NonlinearForce:
         The directions of :meth:`force`'s components.
     housing
         The reaction side; ``None`` for ground.
+
+    Examples
+    --------
+    A hardening cubic spring to ground beyond a linear one in the FE model:
+    the law returns only the cubic part, ``-k3 x^3``. It has no C form, so
+    an FMU export would refuse it by name:
+
+    >>> import numpy as np
+    >>> from spindlekit.components import BeamSegment
+    >>> from spindlekit.model import NonlinearForce
+    >>> class Cubic(NonlinearForce):
+    ...     def __init__(self, owner, port, k3):
+    ...         super().__init__(owner, port, ("x", "y"))
+    ...         self.k3 = k3
+    ...     def force(self, displacement, velocity, time, speed_rpm):
+    ...         return -self.k3 * displacement**3
+    >>> law = Cubic("stop", BeamSegment("tool", 0.1, 0.012).b, k3=1e15)
+    >>> law.force(np.array([1e-5, -2e-5]), np.zeros(2), 0.0, 0.0)    # 1e15 (1e-5)^3 = 1 N
+    array([-1.,  8.])
+    >>> law.require_c_form("FMU export")
+    Traceback (most recent call last):
+    ...
+    spindlekit.errors.UnsupportedError: FMU export: component 'stop' has a nonlinear time-domain force (Cubic) with no C form; ...
     """
 
     def __init__(self, owner: str, port: "Port", directions: Sequence[str], housing: "Port | None" = None):
@@ -185,6 +229,17 @@ class FeedbackChannel:
     ``controller`` is any object with ``state_space()`` (continuous
     ``A, B, C, D`` with inputs ``(x, x')``), ``discretise(dt)`` and
     ``stiffness(freqs)`` (see :class:`spindlekit.components.Controller`).
+
+    Examples
+    --------
+    An actuator feeds back one channel per direction it acts in:
+
+    >>> from spindlekit.components import Actuator, PDController
+    >>> magnet = Actuator("magnet", PDController(proportional=1e5), directions=("x", "y"))
+    >>> [(ch.owner, ch.port.label, ch.direction) for ch in magnet.feedback_channels()]
+    [('magnet', 'magnet.a', 'x'), ('magnet', 'magnet.a', 'y')]
+    >>> float(magnet.feedback_channels()[0].controller.stiffness(0.0)[0].real)
+    100000.0
     """
 
     owner: str
