@@ -24,7 +24,14 @@ def _labels(owner: str, name: str, labels) -> list[str]:
 
 
 def receptance_units(output_direction: str, input_direction: str) -> str:
-    """Units of a receptance, e.g. ``m/N`` or ``rad/(N m)``."""
+    """Units of a receptance, e.g. ``m/N`` or ``rad/(N m)``.
+
+    Examples
+    --------
+    >>> from spindlekit.results import receptance_units
+    >>> receptance_units("x", "x"), receptance_units("tool.b ry", "tool.b x"), receptance_units("x", "ry")
+    ('m/N', 'rad/N', 'm/(N m)')
+    """
     out = RESPONSE_UNITS.get(output_direction.split(" ")[-1], "m")
     load = LOAD_UNITS.get(input_direction.split(" ")[-1], "N")
     return f"{out}/({load})" if " " in load else f"{out}/{load}"
@@ -32,7 +39,26 @@ def receptance_units(output_direction: str, input_direction: str) -> str:
 
 @dataclass(frozen=True)
 class Peak:
-    """A resonance peak of an FRF magnitude."""
+    """A resonance peak of an FRF magnitude.
+
+    Examples
+    --------
+    Two well-separated modes of 2 % damping: each peak stands at its natural
+    frequency (``sqrt(1 - 2 zeta^2)`` below it, 0.04 %) with ``|H| = 1 / (2 zeta k)``;
+    the dynamic stiffness ``1 / |min Im H|`` is ``2 zeta k``:
+
+    >>> import numpy as np
+    >>> from spindlekit import FRF
+    >>> f = np.linspace(10.0, 2000.0, 3981)
+    >>> def mode(fn, k, zeta):
+    ...     r = f / fn
+    ...     return 1.0 / (k * (1 - r**2 + 2j * zeta * r))
+    >>> h = FRF(f, mode(500.0, 1e7, 0.02) + mode(1500.0, 2e7, 0.02))
+    >>> [(round(p.frequency), f"{p.magnitude:.3g} m/N") for p in h.peaks()]
+    [(500, '2.5e-06 m/N'), (1500, '1.25e-06 m/N')]
+    >>> [(fn, f"{kd:.3g} N/m") for fn, kd in FRF(f, mode(500.0, 1e7, 0.02)).dynamic_stiffness()]
+    [(500.0, '4e+05 N/m')]
+    """
 
     frequency: float
     """Peak frequency, Hz (refined between grid lines by a parabola through ``log |H|``)."""

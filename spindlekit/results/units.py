@@ -77,6 +77,14 @@ def parse_units(text: str, owner: str = "units") -> FRFUnits:
     ValueError
         For unit text that is not a receptance, mobility or accelerance per
         newton (or a rotational receptance), naming ``owner``.
+
+    Examples
+    --------
+    >>> from spindlekit.results.units import parse_units
+    >>> parse_units("um/N")
+    FRFUnits(quantity='displacement', scale=1e-06, si='m/N')
+    >>> parse_units("(m/s)/N").quantity
+    'velocity'
     """
     if not isinstance(text, str) or not text.strip():
         raise ParameterError(f"{owner}: no units given; use e.g. 'm/N', 'um/N', '(m/s)/N', '(m/s^2)/N' or 'g/N'")
@@ -109,6 +117,17 @@ def to_receptance(frf: FRF, owner: str = "to_receptance") -> FRF:
     Mobility is divided by ``i w`` and accelerance by ``-w^2``; both need
     ``w > 0`` on every line, so a zero-frequency line is an error (drop it
     first, e.g. by ``frf.resample(frf.freqs[1:])``).
+
+    Examples
+    --------
+    An accelerometer's 1 g/N at 100 Hz is ``-9.80665 / (2 pi 100)^2`` m/N:
+
+    >>> import numpy as np
+    >>> from spindlekit import FRF
+    >>> from spindlekit.results.units import to_receptance
+    >>> h = to_receptance(FRF([100.0], [1.0 + 0j], units="g/N"))
+    >>> print(h.units, f"{h.values[0].real:.6e}", f"{-9.80665 / (2 * np.pi * 100.0) ** 2:.6e}")
+    m/N -2.484053e-05 -2.484053e-05
     """
     return _convert(frf, owner, to_displacement=True)
 
