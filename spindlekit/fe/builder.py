@@ -23,6 +23,35 @@ class MatrixBuilder:
     The contributions are collected as (row, column, value) triplets and
     summed into sparse matrices (:attr:`matrices`), so that memory grows
     with the number of elements, not with its square.
+
+    Examples
+    --------
+    A component stamps through the builder; a lumped tip mass adds ``m`` on
+    the port's x and y DOFs. On a clamped tool (stiffness k, mass m_b) it
+    lands on Rayleigh's estimate ``sqrt(k / (m + 33 m_b / 140)) / 2 pi``:
+
+    >>> import math
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import BeamSegment, Clamp
+    >>> class TipMass(sk.Component):
+    ...     carries_mass = True
+    ...     def __init__(self, name, mass):
+    ...         super().__init__(name)
+    ...         self.mass = mass
+    ...         self.a = self._port("a", required=True)
+    ...     def parameters(self):
+    ...         return {"name": self.name, "mass": self.mass}
+    ...     def stamp(self, builder):
+    ...         builder.add("M", builder.dofs(self.a, ("x", "y")), self.mass * np.eye(2))
+    >>> asm = sk.Assembly("tool with a nut")
+    >>> tool = BeamSegment("tool", 0.1, 0.012, elements=10)
+    >>> collet = asm.connect(Clamp("collet").a, tool.a)
+    >>> k = asm.fe().static_stiffness(tool.b)
+    >>> nut = asm.connect(TipMass("nut", 0.5).a, tool.b)
+    >>> rayleigh = math.sqrt(k / (0.5 + 33 / 140 * tool.mass)) / (2 * math.pi)
+    >>> print(f"{asm.fe().natural_frequencies(1)[0]:.1f} Hz, Rayleigh {rayleigh:.1f} Hz")
+    175.9 Hz, Rayleigh 175.9 Hz
     """
 
     MATRICES = ("M", "K", "C", "D", "G")

@@ -71,7 +71,27 @@ def build_fe_model(
     element_length: float | None = None,
     require_support: bool = True,
 ) -> "FEModel":
-    """Mesh an assembly, stamp its components and check the result."""
+    """Mesh an assembly, stamp its components and check the result (what ``Assembly.fe()`` calls).
+
+    Examples
+    --------
+    With the axial DOF a clamped bar has the static stiffness ``E A / L``:
+
+    >>> import math
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> from spindlekit.fe import build_fe_model
+    >>> asm = sk.Assembly("bar")
+    >>> bar = BeamSegment("bar", 0.2, 0.02, elements=10)
+    >>> wall = asm.connect(Clamp("wall").a, bar.a)
+    >>> fe = build_fe_model(asm, axial=True)
+    >>> fe
+    <FEModel 'bar': 50 DOFs at 0 rpm>
+    >>> print(f"{fe.static_stiffness(bar.b, 'z'):.6e} {STEEL.youngs_modulus * math.pi * 0.02**2 / 4 / 0.2:.6e} N/m")
+    3.298672e+08 3.298672e+08 N/m
+    >>> build_fe_model(asm, element_length=0.005).n_dofs          # 40 elements of 5 mm, 4 DOFs per free node
+    160
+    """
     if element_length is not None:
         element_length = checks.positive(f"Assembly '{assembly.name}'", "element_length", element_length)
     if isinstance(speed_rpm, bool) or not isinstance(speed_rpm, (int, float, np.number)) or not np.isfinite(speed_rpm):
@@ -134,6 +154,28 @@ class Modes:
         Complex mode shapes, one column per mode, over all DOFs.
     whirl
         ``"forward"``, ``"backward"`` or, for modes in one plane, ``"x"``/``"y"``.
+
+    Examples
+    --------
+    A rigid rotor (mass 2 kg, inertias Ip = 0.003 and Id = 0.002 kg m^2) on
+    a bearing of 1e7 N/m and 2e5 N m/rad. It translates at ``sqrt(k / m) / 2 pi``
+    whatever the speed; spinning splits its tilting mode into a backward
+    and a forward whirl, ``w = -/+ a + sqrt(a^2 + k_t / Id)`` with
+    ``a = Ip Omega / (2 Id)``:
+
+    >>> import math
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import Bearing, RigidDisk
+    >>> asm = sk.Assembly("rigid rotor")
+    >>> rotor = RigidDisk("rotor", mass=2.0, polar_inertia=0.003, diametral_inertia=0.002)
+    >>> support = asm.connect(Bearing("support", 1e7, tilt_stiffness=2e5).shaft, rotor.a)
+    >>> modes = asm.fe(speed_rpm=30000.0).modes()
+    >>> [f"{f:.2f}" for f in modes.natural_frequencies], modes.whirl
+    (['355.88', '355.88', '1260.13', '2010.13'], ['forward', 'backward', 'backward', 'forward'])
+    >>> a = 0.003 * (30000.0 * math.pi / 30) / (2 * 0.002)
+    >>> print(f"{math.sqrt(1e7 / 2.0) / (2 * math.pi):.2f} {(math.sqrt(a**2 + 2e5 / 0.002) - a) / (2 * math.pi):.2f} "
+    ...       f"{(math.sqrt(a**2 + 2e5 / 0.002) + a) / (2 * math.pi):.2f}")
+    355.88 1260.13 2010.13
     """
 
     eigenvalues: np.ndarray
@@ -162,7 +204,26 @@ class Modes:
 
 @dataclass(frozen=True)
 class Campbell:
-    """Natural frequencies against spindle speed."""
+    """Natural frequencies against spindle speed.
+
+    Examples
+    --------
+    The rigid rotor of :class:`Modes`: its translation (``sqrt(k / m) / 2 pi``,
+    355.88 Hz) meets the once-per-revolution line at 60 x 355.88 rpm, and
+    the tilting whirls split by ``Ip Omega / (2 pi Id)`` (750 Hz at 30000 rpm):
+
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import Bearing, RigidDisk
+    >>> asm = sk.Assembly("rigid rotor")
+    >>> rotor = RigidDisk("rotor", mass=2.0, polar_inertia=0.003, diametral_inertia=0.002)
+    >>> support = asm.connect(Bearing("support", 1e7, tilt_stiffness=2e5).shaft, rotor.a)
+    >>> diagram = asm.fe().campbell(np.linspace(0.0, 30000.0, 31), n_modes=4)
+    >>> [(round(speed), mode) for speed, mode in diagram.critical_speeds()]
+    [(21353, 0), (21353, 1)]
+    >>> print(f"{diagram.frequencies[-1, 3] - diagram.frequencies[-1, 2]:.3f} Hz")
+    750.000 Hz
+    """
 
     speeds_rpm: np.ndarray
     frequencies: np.ndarray

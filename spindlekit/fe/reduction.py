@@ -50,6 +50,22 @@ class ReducedModel:
     DOFs as ``(port label or owner, direction)``, ``master_dofs`` gives their
     indices in the full model; ``rows[k]`` maps ``q`` to the displacement of
     master ``k``.
+
+    Examples
+    --------
+    See :func:`modal_reduction`. The reduced model of a clamped tool keeps
+    its two bending modes below 5 kHz and one attachment vector at the tip:
+
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import BeamSegment, Clamp
+    >>> asm = sk.Assembly("tool")
+    >>> tool = BeamSegment("tool", 0.1, 0.012, elements=20)
+    >>> collet = asm.connect(Clamp("collet").a, tool.a)
+    >>> reduced = asm.fe().modal_reduction([(tool.b, "x")], fmax=5000.0)
+    >>> reduced.n_dofs, reduced.masters, reduced.circulatory
+    (3, [('tool.b', 'x')], False)
+    >>> print(f"{reduced.natural_frequencies[0]:.2f} Hz, full model {asm.fe().natural_frequencies(1)[0]:.2f} Hz")
+    861.26 Hz, full model 861.26 Hz
     """
 
     K: np.ndarray
@@ -135,6 +151,27 @@ def modal_reduction(fe: FEModel, masters: Sequence[tuple[Port | str, str] | int]
         an absorber mass).
     fmax
         Highest natural frequency of the kept normal modes, Hz.
+
+    Examples
+    --------
+    Exact in statics at the master, and close to the full model above the
+    first mode:
+
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> from spindlekit.fe import modal_reduction
+    >>> asm = sk.Assembly("tool")
+    >>> tool = BeamSegment("tool", 0.1, 0.012, material=STEEL.replace(loss_factor=0.01), elements=20)
+    >>> collet = asm.connect(Clamp("collet").a, tool.a)
+    >>> fe = asm.fe()
+    >>> reduced = modal_reduction(fe, [(tool.b, "x")], fmax=5000.0)
+    >>> tip = fe.index(tool.b, "x")
+    >>> freqs = np.array([0.0, 1000.0])
+    >>> full = fe.receptance([tip], [tip], freqs)[:, 0, 0]
+    >>> error = np.abs(reduced.receptance([0], [0], freqs)[:, 0, 0] - full) / np.abs(full)
+    >>> bool(error[0] < 1e-10), bool(error[1] < 1e-5)
+    (True, True)
     """
     if not (np.isfinite(fmax) and fmax > 0):
         raise ParameterError(f"modal_reduction: parameter 'fmax' must be a positive frequency in Hz, got {fmax!r}")
