@@ -85,6 +85,18 @@ class BeamSection:
         rho A, kg/m.
     rotary_inertia_per_length
         rho I, kg m; zero without rotary inertia.
+
+    Examples
+    --------
+    A 12 mm shank tied rigidly inside a 40/12 mm bore bends as a solid 40 mm
+    section (the second moments add up):
+
+    >>> from spindlekit.components import STEEL, Section
+    >>> bore = Section.of("holder", 0.04, 0.012, STEEL).beam_section()
+    >>> shank = Section.of("tool", 0.012, 0.0, STEEL).beam_section()
+    >>> solid = Section.of("solid", 0.04, 0.0, STEEL).beam_section()
+    >>> print(f"{(bore + shank).bending_stiffness.real:.4f} {solid.bending_stiffness.real:.4f} N m2")
+    26389.3783 26389.3783 N m2
     """
 
     bending_stiffness: complex
@@ -371,6 +383,24 @@ def stepped_beam_receptance(
     -------
     numpy.ndarray
         ``(n_freq, 2 k, 2 k)`` planar receptances over the ``k`` points.
+
+    Examples
+    --------
+    Two pieces of one section joined end to end are one beam of their
+    total length:
+
+    >>> import math
+    >>> import numpy as np
+    >>> from spindlekit.components import STEEL, Section
+    >>> from spindlekit.rcsa import free_free_receptance, stepped_beam_receptance
+    >>> bar = Section.of("bar", 0.02, 0.0, STEEL).beam_section()
+    >>> freqs = np.array([50.0, 500.0, 3000.0])
+    >>> joined = stepped_beam_receptance([bar, bar], [0.1, 0.2], freqs)
+    >>> whole = free_free_receptance(bar, 0.3, freqs)
+    >>> bool(np.max(np.abs(joined - whole)) < 1e-12 * np.max(np.abs(whole)))
+    True
+    >>> stepped_beam_receptance([bar, bar], [0.15, 0.15], freqs, points=[0, 1, 2]).shape   # (u, t) at 3 points
+    (3, 6, 6)
     """
     owner = "stepped_beam_receptance"
     freqs = _grid(owner, freqs)
@@ -411,6 +441,22 @@ def free_free_receptance(section: BeamSection, length: float, freqs: np.ndarray)
     Order ``(u1, t1, u2, t2)`` against ``(f1, m1, f2, m2)``; end 1 is at z = 0.
     A section without shear compliance and rotary inertia gives the
     Euler-Bernoulli beam.
+
+    Examples
+    --------
+    Far below its first mode a free-free beam moves as a rigid body: at an
+    end, ``h11 = -4 / (m w^2)`` and ``p11 = -12 / (m L^2 w^2)`` (Euler-Bernoulli
+    section, 0.5 Hz):
+
+    >>> import math
+    >>> import numpy as np
+    >>> from spindlekit.components import STEEL, Section
+    >>> from spindlekit.rcsa import free_free_receptance
+    >>> bar = Section.of("bar", 0.02, 0.0, STEEL, shear_coefficient=math.inf, rotary_inertia=False).beam_section()
+    >>> r = free_free_receptance(bar, 0.3, np.array([0.5]))[0]
+    >>> m, w = bar.mass_per_length * 0.3, 2 * math.pi * 0.5
+    >>> print(f"{r[0, 0].real:.5f} {-4 / (m * w**2):.5f} m/N, {r[1, 1].real:.3f} {-12 / (m * 0.3**2 * w**2):.3f} rad/(N m)")
+    -0.54780 -0.54780 m/N, -18.260 -18.260 rad/(N m)
     """
     return stepped_beam_receptance([section], [length], freqs)
 
@@ -431,6 +477,21 @@ def bishop_johnson_receptance(bending_stiffness: complex, mass_per_length: float
     (all functions of ``lambda L``; signs for the planar convention of this
     module). The formulas lose precision at low frequency, where ``F3``
     cancels; :func:`free_free_receptance` does not.
+
+    Examples
+    --------
+    The textbook formulas and the series of :func:`free_free_receptance` on
+    an Euler-Bernoulli section:
+
+    >>> import math
+    >>> import numpy as np
+    >>> from spindlekit.components import STEEL, Section
+    >>> from spindlekit.rcsa import bishop_johnson_receptance, free_free_receptance
+    >>> bar = Section.of("bar", 0.02, 0.0, STEEL, shear_coefficient=math.inf, rotary_inertia=False).beam_section()
+    >>> freqs = np.array([50.0, 500.0, 3000.0])
+    >>> textbook = bishop_johnson_receptance(bar.bending_stiffness, bar.mass_per_length, 0.3, freqs)
+    >>> bool(np.allclose(free_free_receptance(bar, 0.3, freqs), textbook, rtol=1e-12, atol=0))
+    True
     """
     owner = "bishop_johnson_receptance"
     freqs = _grid(owner, freqs)

@@ -191,6 +191,16 @@ class Constraint:
     Each side is ``(substructure index, DOF index in its receptance)``;
     ``impedance`` is the joint's ``k (1 + i eta) + i w c`` per line, ``None``
     for a rigid connection.
+
+    Examples
+    --------
+    See :func:`couple`: ``Constraint((0, 0), (1, 0))`` ties DOF 0 of
+    substructure 0 to DOF 0 of substructure 1 rigidly; with
+    ``impedance=np.full(n_freq, k)`` through a spring ``k``.
+
+    >>> from spindlekit.rcsa import Constraint
+    >>> Constraint((0, 0), (1, 0))
+    Constraint(first=(0, 0), second=(1, 0), impedance=None)
     """
 
     first: tuple[int, int]
@@ -232,6 +242,26 @@ def couple(
         relative pivot of the interface problems (about the distance to a
         singular one: an undamped coupled resonance, or a substructure
         receptance so large that the coupling cancels most of its digits).
+
+    Examples
+    --------
+    A mass ``m1`` on a spring ``k1`` and a free mass ``m2``, rigidly joined:
+    ``1 / (k1 - (m1 + m2) w^2)``; joined by a spring ``k_j``: the 2-DOF
+    receptance ``1 / (k1 - m1 w^2 + k_j (-m2 w^2) / (k_j - m2 w^2))``:
+
+    >>> import numpy as np
+    >>> from spindlekit.rcsa import Constraint, couple
+    >>> w = 2 * np.pi * np.array([100.0, 300.0])
+    >>> k1, m1, m2, kj = 4e6, 1.0, 0.5, 1e6
+    >>> spring_mass = (1 / (k1 - m1 * w**2))[:, None, None]      # (n_freq, 1, 1)
+    >>> free_mass = (-1 / (m2 * w**2))[:, None, None]
+    >>> rigid = couple([spring_mass, free_mass], [Constraint((0, 0), (1, 0))], [(0, 0)], [(0, 0)])
+    >>> bool(np.allclose(rigid[:, 0, 0], 1 / (k1 - (m1 + m2) * w**2), rtol=1e-12))
+    True
+    >>> joint = Constraint((0, 0), (1, 0), impedance=np.full(2, kj + 0j))
+    >>> sprung = couple([spring_mass, free_mass], [joint], [(0, 0)], [(0, 0)])
+    >>> bool(np.allclose(sprung[:, 0, 0], 1 / (k1 - m1 * w**2 + kj * (-m2 * w**2) / (kj - m2 * w**2)), rtol=1e-12))
+    True
     """
     if not blocks:
         raise ParameterError("couple: no substructures")

@@ -52,6 +52,30 @@ class JointFit:
         relative to ``max |H_target|``.
     evaluations
         Number of FRF evaluations.
+
+    Examples
+    --------
+    The fit of :func:`identify_joint` on a collet known to be 5e7 N/m and
+    2e5 N m/rad: the fitted joint, and the fitted model's FRF on the
+    target's lines:
+
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp, JointSpring
+    >>> from spindlekit.rcsa import identify_joint
+    >>> asm = sk.Assembly("collet")
+    >>> shaft = BeamSegment("shaft", 0.3, 0.06, 0.03, material=STEEL.replace(loss_factor=0.02), elements=15)
+    >>> tool = BeamSegment("tool", 0.08, 0.016, material=STEEL.replace(loss_factor=0.02), elements=8)
+    >>> housing = asm.connect(Clamp("housing").a, shaft.a)
+    >>> fit = asm.connect(shaft.b, tool.a, joint=JointSpring("collet", 5e7, 2e5), name="tool/shaft")
+    >>> asm.tool_tip = tool.b
+    >>> target = asm.rcsa(cuts=["tool/shaft"]).frf(tool.b, freqs=np.linspace(10.0, 4000.0, 400))
+    >>> start = asm.rcsa(cuts=["tool/shaft"]).with_joint("collet", translational=1e8)
+    >>> result = identify_joint(start, "collet", target, parameters=["translational"])
+    >>> print(f"{result.joint.translational:.6g} N/m")
+    5e+07 N/m
+    >>> bool(np.allclose(result.frf.values, target.values, rtol=1e-8)), result.evaluations > 1
+    (True, True)
     """
 
     joint_name: str
@@ -105,6 +129,30 @@ def identify_joint(
     scan
         Points of the coarse scan of the first parameter (over two decades
         around its start); 1 disables the scan.
+
+    Examples
+    --------
+    A target made by a known collet (5e7 N/m, 2e5 N m/rad); the fit starts a
+    factor of two off in both and finds them:
+
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp, JointSpring
+    >>> from spindlekit.rcsa import identify_joint
+    >>> steel = STEEL.replace(loss_factor=0.02)
+    >>> asm = sk.Assembly("collet")
+    >>> shaft = BeamSegment("shaft", 0.3, 0.06, 0.03, material=steel, elements=15)
+    >>> tool = BeamSegment("tool", 0.08, 0.016, material=steel, elements=8)
+    >>> housing = asm.connect(Clamp("housing").a, shaft.a)
+    >>> fit = asm.connect(shaft.b, tool.a, joint=JointSpring("collet", 5e7, 2e5), name="tool/shaft")
+    >>> asm.tool_tip = tool.b
+    >>> model = asm.rcsa(cuts=["tool/shaft"])
+    >>> target = model.frf(tool.b, freqs=np.linspace(10.0, 4000.0, 400))
+    >>> result = identify_joint(model.with_joint("collet", translational=1e8, rotational=1e5), "collet", target)
+    >>> {name: f"{value:.6g}" for name, value in result.parameters.items()}
+    {'translational': '5e+07', 'rotational': '200000'}
+    >>> result.residual < 1e-10
+    True
     """
     from spindlekit.results.units import to_receptance
 

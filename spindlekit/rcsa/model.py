@@ -67,6 +67,36 @@ class RCSAModel:
         bending planes). Closed-form substructures are taken at rest.
     element_length
         Largest FE element length, m, as in :meth:`Assembly.fe`.
+
+    Examples
+    --------
+    A tool on a clamped shaft, cut at the tool: the tool is a free-free beam
+    in closed form, the shaft on its support an FE substructure. With FE
+    substructures the coupling gives the full FE model back to round-off;
+    the closed-form tool is the exact continuum, which the full model's
+    eight tool elements approach (0.5 % of the peak here):
+
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> steel = STEEL.replace(loss_factor=0.02)
+    >>> asm = sk.Assembly("spindle and tool")
+    >>> shaft = BeamSegment("shaft", 0.3, 0.06, 0.03, material=steel, elements=15)
+    >>> tool = BeamSegment("tool", 0.08, 0.016, material=steel, elements=8)
+    >>> housing = asm.connect(Clamp("housing").a, shaft.a)
+    >>> fit = asm.connect(shaft.b, tool.a, name="tool/shaft")
+    >>> asm.tool_tip = tool.b
+    >>> rc = asm.rcsa(cuts=["tool/shaft"])
+    >>> [(s.name, s.method) for s in rc.substructures]
+    [('housing+shaft', 'fe'), ('tool', 'closed-form')]
+    >>> freqs = np.linspace(10.0, 4000.0, 400)
+    >>> full = asm.fe().frf(tool.b, freqs=freqs)
+    >>> def misfit(h):
+    ...     return float(np.max(np.abs(h.values - full.values)) / np.max(np.abs(full.values)))
+    >>> misfit(asm.rcsa(cuts=["tool/shaft"], substructures="fe").frf(tool.b, freqs=freqs)) < 1e-10
+    True
+    >>> 1e-3 < misfit(rc.frf(tool.b, freqs=freqs)) < 1e-2
+    True
     """
 
     def __init__(

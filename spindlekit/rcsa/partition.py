@@ -59,6 +59,18 @@ class Point:
 
     ``where`` is a station of a beam (integer nanometres from its end ``a``)
     or the name of a port of any other component.
+
+    Examples
+    --------
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import BeamSegment, Clamp
+    >>> asm = sk.Assembly("tool")
+    >>> tool = BeamSegment("tool", 0.08, 0.016, elements=8)
+    >>> fit = asm.connect(BeamSegment("shaft", 0.3, 0.06, 0.03, elements=15).b, tool.a, name="tool/shaft")
+    >>> support = asm.connect(Clamp("housing").a, asm["shaft"].a)
+    >>> point = asm.rcsa(cuts=["tool/shaft"]).substructure("tool").point(tool.station(0.05))
+    >>> point, point.label
+    (Point(component='tool', where=50000000), 'tool at 50 mm')
     """
 
     component: str

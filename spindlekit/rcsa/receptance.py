@@ -28,6 +28,27 @@ class Receptance:
     coupled
         ``(n_freq, 4p, 4p)`` over ``(x-plane DOFs, y-plane DOFs)`` when
         gyroscopic (or other) terms couple the planes, else ``None``.
+
+    Examples
+    --------
+    A free-free tool's receptances at both ends: isotropic (``y is x``), the
+    planes independent, and reciprocal (``h12 = h21``):
+
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import BeamSegment, Clamp
+    >>> asm = sk.Assembly("tool")
+    >>> tool = BeamSegment("tool", 0.08, 0.016, elements=8)
+    >>> fit = asm.connect(BeamSegment("shaft", 0.3, 0.06, 0.03, elements=15).b, tool.a, name="tool/shaft")
+    >>> support = asm.connect(Clamp("housing").a, asm["shaft"].a)
+    >>> sub = asm.rcsa(cuts=["tool/shaft"]).substructure("tool")
+    >>> r = sub.receptance([sub.point(tool.a), sub.point(tool.b)], np.array([100.0, 5000.0]))
+    >>> r.is_isotropic, r.x.shape                        # (n_freq, 2 points x (u, t), ...)
+    (True, (2, 4, 4))
+    >>> bool(np.allclose(r.value((0, "x"), (1, "x")), r.value((1, "x"), (0, "x"))))
+    True
+    >>> r.value((1, "x"), (1, "y"))                      # x and y do not couple at rest
+    array([0.+0.j, 0.+0.j])
     """
 
     points: tuple[Point, ...]

@@ -57,6 +57,31 @@ class Substructure:
         The parts it holds, e.g. ``"holder[0-60 mm]+spindle_nose[32-62 mm]"``.
     method
         ``"fe"``, ``"closed-form"`` or ``"measured"``.
+
+    Examples
+    --------
+    The tool of a tool-on-shaft assembly (see :class:`RCSAModel`), on its
+    own, free-free: far below its first mode its tip moves as a rigid body,
+    ``h = -(1 + (L/2)^2 / r^2) / (m w^2)`` with ``r^2 = L^2 / 12 + d^2 / 16``
+    (rotary inertia included):
+
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> steel = STEEL.replace(loss_factor=0.02)
+    >>> asm = sk.Assembly("spindle and tool")
+    >>> shaft = BeamSegment("shaft", 0.3, 0.06, 0.03, material=steel, elements=15)
+    >>> tool = BeamSegment("tool", 0.08, 0.016, material=steel, elements=8)
+    >>> housing = asm.connect(Clamp("housing").a, shaft.a)
+    >>> fit = asm.connect(shaft.b, tool.a, name="tool/shaft")
+    >>> asm.tool_tip = tool.b
+    >>> sub = asm.rcsa(cuts=["tool/shaft"]).substructure("tool")
+    >>> sub, sub.method
+    (<ClosedFormSubstructure 'tool'>, 'closed-form')
+    >>> h = sub.frf(tool.b, freqs=np.array([1.0])).values[0]
+    >>> L, d, w = 0.08, 0.016, 2 * np.pi
+    >>> print(f"{h.real:.5f} {-(1 + (L / 2) ** 2 / (L**2 / 12 + d**2 / 16)) / (tool.mass * w**2):.5f} m/N")
+    -0.78491 -0.78491 m/N
     """
 
     method = ""
@@ -121,7 +146,30 @@ class Substructure:
 
 # finite elements -----------------------------------------------------------------------
 class FESubstructure(Substructure):
-    """Receptances from the substructure's own finite-element model."""
+    """Receptances from the substructure's own finite-element model.
+
+    Examples
+    --------
+    The clamped shaft of :class:`RCSAModel`'s example is an FE substructure;
+    its model is the shaft's part of the full mesh, so its static stiffness
+    is the shaft's own, the Timoshenko cantilever's
+    ``1 / (L^3 / (3 E I) + L / (kappa G A))``:
+
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> asm = sk.Assembly("spindle and tool")
+    >>> shaft = BeamSegment("shaft", 0.3, 0.06, 0.03, elements=15)
+    >>> housing = asm.connect(Clamp("housing").a, shaft.a)
+    >>> fit = asm.connect(shaft.b, BeamSegment("tool", 0.08, 0.016, elements=8).a, name="tool/shaft")
+    >>> sub = asm.rcsa(cuts=["tool/shaft"]).substructure("shaft")
+    >>> sub.model
+    <FEModel 'spindle and tool: substructure housing+shaft': 60 DOFs at 0 rpm>
+    >>> s, L = shaft.section, 0.3
+    >>> exact = 1 / (L**3 / (3 * STEEL.youngs_modulus * s.second_moment)
+    ...              + L / (s.shear_coefficient * STEEL.shear_modulus * s.area))
+    >>> print(f"{sub.model.static_stiffness(shaft.b):.5e} {exact:.5e} N/m")
+    1.33900e+07 1.33900e+07 N/m
+    """
 
     method = "fe"
 
@@ -366,7 +414,27 @@ def chain_pieces(group: Group) -> list[Piece]:
 
 
 class ClosedFormSubstructure(Substructure):
-    """Receptances of a stepped free-free beam from the closed-form beam solutions."""
+    """Receptances of a stepped free-free beam from the closed-form beam solutions.
+
+    Examples
+    --------
+    A stepped tool cut from its shaft is one closed-form chain of its
+    uniform pieces, 40 and 50 mm (lengths in nanometres); see
+    :class:`Substructure` for its rigid-body limit:
+
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import BeamSegment, Clamp
+    >>> asm = sk.Assembly("stepped tool")
+    >>> shaft = BeamSegment("shaft", 0.3, 0.06, 0.03, elements=15)
+    >>> shank = BeamSegment("shank", 0.04, 0.016, elements=4)
+    >>> neck = BeamSegment("neck", 0.05, 0.012, elements=5)
+    >>> housing = asm.connect(Clamp("housing").a, shaft.a)
+    >>> fit = asm.connect(shaft.b, shank.a, name="tool/shaft")
+    >>> step = asm.connect(shank.b, neck.a)
+    >>> sub = asm.rcsa(cuts=["tool/shaft"]).substructure("neck")
+    >>> sub, [p.end - p.start for p in sub.pieces]
+    (<ClosedFormSubstructure 'shank+neck'>, [40000000, 50000000])
+    """
 
     method = "closed-form"
 
@@ -404,7 +472,27 @@ class ClosedFormSubstructure(Substructure):
 
 # measurements -------------------------------------------------------------------------
 class MeasuredSubstructure(Substructure):
-    """Receptances of a component that brings its own (a :class:`~spindlekit.components.MeasuredReceptance`)."""
+    """Receptances of a component that brings its own (a :class:`~spindlekit.components.MeasuredReceptance`).
+
+    Examples
+    --------
+    The data come back as they were given (here a one-mode "measurement"
+    with reciprocal rotational terms):
+
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit import FRF
+    >>> from spindlekit.components import BeamSegment, MeasuredReceptance
+    >>> f = np.linspace(10.0, 2000.0, 200)
+    >>> h = 1.0 / (1e7 * (1 - (f / 900.0) ** 2 + 0.04j * f / 900.0))
+    >>> nose = MeasuredReceptance("nose", FRF(f, h), FRF(f, 3 * h, "x", "ry", units="m/(N m)"),
+    ...                           FRF(f, 3 * h, "ry", "x", units="rad/N"), FRF(f, 9 * h, "ry", "ry", units="rad/(N m)"))
+    >>> asm = sk.Assembly("tool on data")
+    >>> fit = asm.connect(nose.b, BeamSegment("tool", 0.06, 0.012, elements=6).a)
+    >>> sub = asm.rcsa().substructure("nose")
+    >>> sub.method, bool(np.allclose(sub.frf(nose.b, freqs=f).values, h, rtol=1e-12))
+    ('measured', True)
+    """
 
     method = "measured"
 
