@@ -164,6 +164,22 @@ class CuttingGeometry:
         The milling operation (tool, coefficients, immersion, up/down).
     directions
         Flexible directions, a subset of ``("x", "y", "z")`` in that order.
+
+    Examples
+    --------
+    A two-tooth slot: the zero-order matrix is Altintas and Budak's
+    ``(N / 4) [[-K_r, -K_t], [K_t, -K_r]]``, with one tooth in the cut on
+    average:
+
+    >>> from spindlekit.components import CuttingProcess, EndMill
+    >>> from spindlekit.stability import CuttingGeometry
+    >>> slot = CuttingProcess(EndMill(0.02, 2), 6e8, 2e8, radial_immersion=1.0)
+    >>> geometry = CuttingGeometry(slot, ("x", "y"))
+    >>> geometry.mean_cutting_matrix() / 1e8
+    array([[-1., -3.],
+           [ 3., -1.]])
+    >>> geometry.average_tooth()[2], round(float(geometry.cutting_speed(12000.0)), 4)   # V = pi D n / 60, m/s
+    (1.0, 12.5664)
     """
 
     def __init__(self, process: CuttingProcess, directions: tuple[str, ...]):

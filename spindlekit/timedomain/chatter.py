@@ -120,6 +120,25 @@ class ChatterAssessment:
         Welch spectrum of the window (summed over channels), Hz and unit^2/Hz.
     harmonic_mask
         ``True`` on the spectral lines counted as forced (harmonic bands).
+
+    Examples
+    --------
+    A forced (periodic) vibration and the same with a 930 Hz self-excited
+    part of RMS fraction ``0.354 / 0.818 = 0.43``, which both measures see:
+
+    >>> import numpy as np
+    >>> from spindlekit.timedomain import assess
+    >>> from spindlekit.timedomain.chatter import forced_period
+    >>> fs, T = 20000.0, forced_period(12000.0, teeth=4)               # 1.25 ms: 800 Hz tooth passing
+    >>> t = np.arange(10000) / fs
+    >>> forced = np.sin(2 * np.pi * t / T) + 0.3 * np.sin(4 * np.pi * t / T + 1.0)
+    >>> chatter = forced + 0.5 * np.sin(2 * np.pi * 930.0 * t)
+    >>> quiet = assess(forced, fs, T)
+    >>> quiet.chatter, bool(quiet.periodic_spread < 1e-9), bool(quiet.nonharmonic_fraction < 1e-3)
+    (False, True, True)
+    >>> verdict = assess(chatter, fs, T)
+    >>> print(verdict.chatter, f"{verdict.chatter_frequency:.1f} Hz", f"{verdict.nonharmonic_fraction:.2f}")
+    True 930.0 Hz 0.43
     """
 
     chatter: bool
@@ -147,7 +166,19 @@ class ChatterAssessment:
 
 
 def once_per_period(signal: np.ndarray, fs: float, period: float, start: float = 0.0) -> np.ndarray:
-    """Samples of ``signal`` (``(n,)`` or ``(n, channels)``) at ``start + m period``, linearly interpolated."""
+    """Samples of ``signal`` (``(n,)`` or ``(n, channels)``) at ``start + m period``, linearly interpolated.
+
+    Examples
+    --------
+    A signal periodic in ``T`` gives the same sample every period:
+
+    >>> import numpy as np
+    >>> from spindlekit.timedomain import once_per_period
+    >>> fs, T = 20000.0, 1.25e-3
+    >>> t = np.arange(2000) / fs
+    >>> once_per_period(np.cos(2 * np.pi * t / T), fs, T)[:4]
+    array([1., 1., 1., 1.])
+    """
     x = np.asarray(signal, dtype=float)
     x2 = x[:, None] if x.ndim == 1 else x
     t = np.arange(x2.shape[0]) / fs
@@ -184,6 +215,20 @@ def assess(signal: np.ndarray, fs: float, period: float, *, window: float = 0.5,
         Thresholds of the two measures.
     sample_offset
         Time of the first once-per-period sample after the window start, s.
+
+    Examples
+    --------
+    See :class:`ChatterAssessment` for the measures:
+
+    >>> import numpy as np
+    >>> from spindlekit.timedomain import assess
+    >>> from spindlekit.timedomain.chatter import forced_period
+    >>> fs, T = 20000.0, forced_period(12000.0, teeth=4)               # 1.25 ms: 800 Hz tooth passing
+    >>> t = np.arange(10000) / fs
+    >>> forced = np.sin(2 * np.pi * t / T) + 0.3 * np.sin(4 * np.pi * t / T + 1.0)
+    >>> chatter = forced + 0.5 * np.sin(2 * np.pi * 930.0 * t)
+    >>> assess(forced, fs, T).chatter, assess(chatter, fs, T).chatter
+    (False, True)
     """
     owner = "chatter.assess"
     fs = checks.positive(owner, "fs", fs)
@@ -241,7 +286,14 @@ def assess(signal: np.ndarray, fs: float, period: float, *, window: float = 0.5,
 
 
 def forced_period(speed_rpm: float, teeth: int, uniform: bool = True) -> float:
-    """Tooth-passing period (``uniform``) or spindle period, s."""
+    """Tooth-passing period (``uniform``) or spindle period, s.
+
+    Examples
+    --------
+    >>> from spindlekit.timedomain.chatter import forced_period
+    >>> forced_period(12000.0, 4), forced_period(12000.0, 4, uniform=False)     # 60 / (12000 x 4), 60 / 12000
+    (0.00125, 0.005)
+    """
     speed_rpm = checks.positive("chatter.forced_period", "speed_rpm", speed_rpm)
     revolution = 60.0 / speed_rpm
     return revolution / teeth if uniform else revolution
@@ -270,6 +322,24 @@ def assess_recording(recording, speed_rpm: float, teeth: int, *, channels: Seque
         entry and exit of the cut beforehand).
     fs
         Sampling rate for a CSV file without a time column, Hz.
+
+    Examples
+    --------
+    Two channels of a (synthetic) recorded cut at 12000 rpm with 4 teeth:
+    a forced vibration, and one with a 930 Hz chatter component:
+
+    >>> import numpy as np
+    >>> from spindlekit.measurement import Recording
+    >>> from spindlekit.timedomain import assess_recording
+    >>> fs = 20000.0
+    >>> t = np.arange(10000) / fs
+    >>> forced = np.sin(2 * np.pi * 800.0 * t) + 0.3 * np.sin(2 * np.pi * 1600.0 * t + 1.0)
+    >>> record = Recording(np.column_stack([forced, forced + 0.5 * np.sin(2 * np.pi * 930.0 * t)]), fs,
+    ...                    ["quiet", "loud"])
+    >>> assess_recording(record, 12000.0, teeth=4, channels=["quiet"]).chatter
+    False
+    >>> print(f"{assess_recording(record, 12000.0, teeth=4, channels=['loud']).chatter_frequency:.1f} Hz")
+    930.0 Hz
     """
     from spindlekit.measurement.signals import Recording, read_signals
 

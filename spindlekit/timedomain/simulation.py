@@ -103,7 +103,22 @@ STEPS_PER_MODE_PERIOD = 20
 
 @dataclass
 class CutterGrid:
-    """The cutter on the angle grid: what the kernel needs of the tool and the process."""
+    """The cutter on the angle grid: what the kernel needs of the tool and the process.
+
+    Examples
+    --------
+    A two-tooth slot on 360 bins: the second tooth trails by 180 bins, the
+    cut spans the bins 0..180 deg, and the feed advances ``N f_t / 360`` per bin:
+
+    >>> from spindlekit.components import CuttingProcess, EndMill
+    >>> from spindlekit.timedomain import cutter_grid
+    >>> slot = CuttingProcess(EndMill(0.02, 2), 6e8, 2e8, radial_immersion=1.0, feed_per_tooth=1e-4)
+    >>> grid = cutter_grid(slot, steps_per_revolution=360, slices=1)
+    >>> grid.tooth_bin, int(grid.cut_mask.sum()), grid.uniform
+    (array([  0, 180]), 181, True)
+    >>> print(f"{grid.feed_per_step:.6e} {2 * 1e-4 / 360:.6e} m")
+    5.555556e-07 5.555556e-07 m
+    """
 
     steps_per_revolution: int
     tooth_bin: np.ndarray
@@ -139,7 +154,22 @@ class CutterGrid:
 
 
 def cutter_grid(process: "CuttingProcess", steps_per_revolution: int, slices: int) -> CutterGrid:
-    """The cutter of ``process`` on an angle grid of ``steps_per_revolution`` bins and ``slices`` axial slices."""
+    """The cutter of ``process`` on an angle grid of ``steps_per_revolution`` bins and ``slices`` axial slices.
+
+    Examples
+    --------
+    See :class:`CutterGrid`. A helix spreads the axial slices over the bins:
+    a 30 deg helix of radius 10 mm lags ``b tan(30 deg) / R`` at depth ``b``:
+
+    >>> import math
+    >>> from spindlekit.components import CuttingProcess, EndMill
+    >>> from spindlekit.timedomain import cutter_grid
+    >>> cut = CuttingProcess(EndMill(0.02, 2, helix_deg=30.0), 6e8, 2e8, radial_immersion=1.0, axial_depth=2e-3)
+    >>> grid = cutter_grid(cut, steps_per_revolution=360, slices=4)
+    >>> lag_deg = [round(math.degrees(z * math.tan(math.radians(30.0)) / 0.01)) for z in (2.5e-4, 7.5e-4, 1.25e-3, 1.75e-3)]
+    >>> grid.slice_lag.tolist(), lag_deg
+    ([1, 2, 4, 6], [1, 2, 4, 6])
+    """
     tool = process.tool
     bins = steps_per_revolution
     d_angle = 2 * math.pi / bins
@@ -190,6 +220,21 @@ class MillingResult:
         Time at which the vibration grew beyond what double precision holds,
         s: the cut chatters with an amplitude growing without bound (the
         records stop there); ``None`` for a cut that stays finite.
+
+    Examples
+    --------
+    A rigid tool (``structure=None``) in a two-tooth slot: the mean cutting
+    force per revolution is ``(N b f_t / 4) (-K_r, K_t)`` (the integral of the
+    linear force law over half a turn):
+
+    >>> from spindlekit import simulate
+    >>> from spindlekit.components import CuttingProcess, EndMill
+    >>> slot = CuttingProcess(EndMill(0.02, 2), 6e8, 2e8, radial_immersion=1.0, feed_per_tooth=1e-4, axial_depth=1e-3)
+    >>> result = simulate.milling(None, slot, speed_rpm=10000.0, revolutions=20, steps_per_revolution=360)
+    >>> [round(float(f), 6) for f in result.force[-360:, :2].mean(axis=0)]       # the last revolution, N
+    [-10.0, 30.0]
+    >>> result.chatter, result.tooth_passing_frequency
+    (False, 333.3333333333333)
     """
 
     t: np.ndarray
@@ -277,7 +322,22 @@ class MillingResult:
 
 
 def default_steps_per_revolution(structure: LinearStructure, teeth: int, speed_rpm: float) -> int:
-    """A multiple of ``teeth``, at least 360 and at least 20 steps per period of the reference mode."""
+    """A multiple of ``teeth``, at least 360 and at least 20 steps per period of the reference mode.
+
+    Examples
+    --------
+    At least 360, and 20 steps per period of the reference mode: a 5 kHz
+    mode at 10000 rpm (166.7 Hz) needs 600, a multiple of 3 teeth:
+
+    >>> from spindlekit import ModalModel
+    >>> from spindlekit.components import CuttingProcess, EndMill
+    >>> from spindlekit.timedomain import default_steps_per_revolution, time_structure
+    >>> cut = CuttingProcess(EndMill(0.02, 3), 6e8, 2e8, radial_immersion=0.5)
+    >>> stiff = time_structure(ModalModel.from_modes(x=[(5000.0, 0.02, 1e7)]), cut, 10000.0)
+    >>> soft = time_structure(ModalModel.from_modes(x=[(900.0, 0.02, 1e7)]), cut, 10000.0)
+    >>> default_steps_per_revolution(stiff, 3, 10000.0), default_steps_per_revolution(soft, 3, 10000.0)
+    (600, 360)
+    """
     spindle_hz = speed_rpm / 60.0
     wanted = max(MIN_STEPS_PER_REVOLUTION, STEPS_PER_MODE_PERIOD * structure.reference_frequency() / spindle_hz)
     return int(teeth * math.ceil(wanted / teeth - 1e-9))
@@ -294,6 +354,23 @@ class MillingProblem:
     step, the point rows, the cutter grid and the bearing and controller
     tables, so that another implementation (an FMU) can reproduce the
     simulation step by step.
+
+    Examples
+    --------
+    The discretised cut runs to the same result as :func:`milling`:
+
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel, simulate
+    >>> from spindlekit.components import CuttingProcess, EndMill
+    >>> from spindlekit.timedomain import prepare
+    >>> tip = ModalModel.from_modes(x=[(921.99, 0.011, 1.3401e6)])
+    >>> slot = CuttingProcess(EndMill(0.02, 2), 6e8, 2e8, radial_immersion=1.0)
+    >>> problem = prepare(tip, slot, speed_rpm=20000.0, axial_depth=2e-3, revolutions=60)
+    >>> problem.grid.steps_per_revolution, problem.n_steps, bool(np.isclose(problem.dt, 60 / (20000 * 360)))
+    (360, 21600, True)
+    >>> direct = simulate.milling(tip, slot, speed_rpm=20000.0, axial_depth=2e-3, revolutions=60)
+    >>> bool(np.array_equal(problem.result(problem.run()).displacement, direct.displacement))
+    True
     """
 
     process: "CuttingProcess"
@@ -456,6 +533,20 @@ def prepare(
     (modal) basis where that is exact to round-off, at a cost per step
     linear in the modes (:mod:`spindlekit.timedomain.state_basis`);
     ``"dense"`` keeps the dense zero-order-hold update (the reference).
+
+    Examples
+    --------
+    See :class:`MillingProblem`. The time step is one angle bin,
+    ``60 / (speed steps_per_revolution)``:
+
+    >>> from spindlekit import ModalModel
+    >>> from spindlekit.components import CuttingProcess, EndMill
+    >>> from spindlekit.timedomain import prepare
+    >>> tip = ModalModel.from_modes(x=[(921.99, 0.011, 1.3401e6)])
+    >>> cut = CuttingProcess(EndMill(0.02, 2), 6e8, 2e8, radial_immersion=0.5)
+    >>> problem = prepare(tip, cut, speed_rpm=12000.0, revolutions=10, steps_per_revolution=500)
+    >>> print(f"{problem.dt * 1e6:.3f} us, {problem.n_steps} steps")
+    10.000 us, 5000 steps
     """
     owner = "simulate.milling"
     if speed_rpm is not None or axial_depth is not None:

@@ -82,6 +82,22 @@ class LinearStructure:
     the nonlinear bearings (``x, y`` each, shaft relative to housing), the
     actuator channels, the Python-evaluated force laws and the output ports
     (``x, y``).
+
+    Examples
+    --------
+    From a one-mode modal model: one coordinate, ``K = w^2``, and the static
+    receptance at the tool tip ``1 / k``:
+
+    >>> from spindlekit import ModalModel
+    >>> from spindlekit.components import CuttingProcess, EndMill
+    >>> from spindlekit.timedomain import time_structure
+    >>> tip = ModalModel.from_modes(x=[(921.99, 0.011, 1.3401e6)])
+    >>> slot = CuttingProcess(EndMill(0.02, 2), 6e8, 2e8, radial_immersion=1.0)
+    >>> structure = time_structure(tip, slot, speed_rpm=20000.0)
+    >>> structure.points, structure.n_dofs
+    (['tool tip x', 'tool tip y', 'tool tip z'], 1)
+    >>> print(f"{structure.receptance([0.0])[0].real:.6e} {1 / 1.3401e6:.6e} m/N")
+    7.462130e-07 7.462130e-07 m/N
     """
 
     K: np.ndarray
@@ -244,7 +260,25 @@ def _fe_structure(fe: FEModel, speed_rpm: float, outputs: Sequence[str], fmax: f
 
 def time_structure(structure, process: "CuttingProcess", speed_rpm: float, outputs: Sequence[str] = (),
                    fmax: float = 15e3) -> LinearStructure:
-    """The linear structure (and its nonlinear bearings, force laws and controllers) that :func:`milling` integrates."""
+    """The linear structure (and its nonlinear bearings, force laws and controllers) that :func:`milling` integrates.
+
+    Examples
+    --------
+    An assembly is reduced at the cutting speed with the tool tip as a
+    master; its reference mode is the first bending mode of the tool:
+
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import BeamSegment, Clamp, CuttingProcess, EndMill
+    >>> from spindlekit.timedomain import time_structure
+    >>> asm = sk.Assembly("tool")
+    >>> tool = BeamSegment("tool", 0.1, 0.012, elements=20)
+    >>> collet = asm.connect(Clamp("collet").a, tool.a)
+    >>> asm.tool_tip = tool.b
+    >>> slot = CuttingProcess(EndMill(0.012, 2), 6e8, 2e8, radial_immersion=1.0)
+    >>> structure = time_structure(asm, slot, speed_rpm=10000.0, fmax=5000.0)
+    >>> print(f"{structure.reference_frequency():.2f} Hz, FE {asm.fe().natural_frequencies(1)[0]:.2f} Hz")
+    861.26 Hz, FE 861.26 Hz
+    """
     if structure is None:
         return LinearStructure(K=np.zeros((0, 0)), C=np.zeros((0, 0)), P=np.zeros((3, 0)),
                                points=["tool tip x", "tool tip y", "tool tip z"], source="rigid")
@@ -262,7 +296,27 @@ def time_structure(structure, process: "CuttingProcess", speed_rpm: float, outpu
 
 
 def zero_order_hold(structure: LinearStructure, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """Exact discretisation over ``dt`` with the point forces held: ``x(t + dt) = Phi x(t) + Gamma f``."""
+    """Exact discretisation over ``dt`` with the point forces held: ``x(t + dt) = Phi x(t) + Gamma f``.
+
+    Examples
+    --------
+    An undamped oscillator at ``w``: ``Phi`` is the rotation
+    ``[[cos, sin / w], [-w sin, cos]]`` of ``w dt``, and a held unit force
+    moves it by ``(1 - cos) / w^2`` at the speed ``sin / w``:
+
+    >>> import math
+    >>> import numpy as np
+    >>> from spindlekit.timedomain import LinearStructure, zero_order_hold
+    >>> w, dt = 2 * math.pi * 100.0, 1e-3
+    >>> oscillator = LinearStructure(K=np.array([[w * w]]), C=np.zeros((1, 1)), P=np.array([[1.0], [0.0], [0.0]]),
+    ...                              points=["tool tip x", "tool tip y", "tool tip z"], source="oscillator")
+    >>> phi, gamma = zero_order_hold(oscillator, dt)
+    >>> c, s = math.cos(w * dt), math.sin(w * dt)
+    >>> bool(np.allclose(phi, [[c, s / w], [-w * s, c]], rtol=1e-12))
+    True
+    >>> bool(np.allclose(gamma[:, 0], [(1 - c) / w**2, s / w], rtol=1e-12))
+    True
+    """
     n = structure.n_dofs
     n_in = structure.P.shape[0]
     a = np.zeros((2 * n + n_in, 2 * n + n_in))
@@ -275,7 +329,21 @@ def zero_order_hold(structure: LinearStructure, dt: float) -> tuple[np.ndarray, 
 
 
 def output_rows(structure: LinearStructure) -> tuple[np.ndarray, np.ndarray]:
-    """Rows mapping the state ``[q, q']`` to point displacements and velocities."""
+    """Rows mapping the state ``[q, q']`` to point displacements and velocities.
+
+    Examples
+    --------
+    For one coordinate, the displacement rows read ``q`` and the velocity
+    rows ``q'``:
+
+    >>> import numpy as np
+    >>> from spindlekit.timedomain import LinearStructure, output_rows
+    >>> one = LinearStructure(K=np.array([[1.0]]), C=np.zeros((1, 1)), P=np.array([[1.0], [0.0], [0.0]]),
+    ...                       points=["tool tip x", "tool tip y", "tool tip z"], source="one mode")
+    >>> displacement, velocity = output_rows(one)
+    >>> displacement[0], velocity[0]
+    (array([1., 0.]), array([0., 1.]))
+    """
     zero = np.zeros_like(structure.P)
     return (np.ascontiguousarray(np.hstack([structure.P, zero])),
             np.ascontiguousarray(np.hstack([zero, structure.P])))
