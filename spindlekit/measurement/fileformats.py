@@ -98,6 +98,21 @@ def read_frf(path: str | Path, units: str | None = None, **options) -> FRF:
     ``.uff``/``.unv``/``.uff58``: :func:`read_uff58`; ``.csv``:
     :func:`read_csv`; ``.frf``/``.tsv``/``.txt``: :func:`read_tab_frf`.
     ``units`` (for files that do not state them) and ``options`` go to the reader.
+
+    Examples
+    --------
+    The same receptance through the three formats: CSV and ``.frf`` keep
+    every digit (``repr``); ASCII UFF58 keeps 13 (its field width):
+
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel
+    >>> h = ModalModel.from_modes(x=[(900.0, 0.03, 1e7)]).frf(np.linspace(10.0, 2000.0, 200), "x")
+    >>> from spindlekit.measurement import read_frf, write_frf
+    >>> def error(path):
+    ...     back = read_frf(write_frf(h, path))
+    ...     return float(np.max(np.abs(back.values - h.values)) / np.max(np.abs(h.values)))
+    >>> error("tip.csv"), error("tip.frf"), error("tip.uff") < 1e-11
+    (0.0, 0.0, True)
     """
     suffix = Path(path).suffix.lower()
     if suffix in UFF_SUFFIXES:
@@ -113,7 +128,19 @@ def read_frf(path: str | Path, units: str | None = None, **options) -> FRF:
 
 
 def write_frf(frf: FRF, path: str | Path) -> Path:
-    """Write an FRF in the format its suffix names (see :func:`read_frf`); returns the path."""
+    """Write an FRF in the format its suffix names (see :func:`read_frf`); returns the path.
+
+    Examples
+    --------
+    See :func:`read_frf`; the suffix picks the format:
+
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel
+    >>> h = ModalModel.from_modes(x=[(900.0, 0.03, 1e7)]).frf(np.linspace(10.0, 2000.0, 200), "x")
+    >>> from spindlekit.measurement import write_frf
+    >>> write_frf(h, "tip.frf").read_text().splitlines()[0]            # Hz, Re and Im in m/N
+    '10.0\\t1.0001230274246876e-07\\t-6.668310097658122e-11'
+    """
     suffix = Path(path).suffix.lower()
     if suffix in UFF_SUFFIXES:
         return write_uff58(frf, path)
@@ -132,6 +159,18 @@ def write_uff58(frf: FRF, path: str | Path, binary: bool = False) -> Path:
     Values are written in SI with the quantity code (displacement 8, velocity
     11, acceleration 12 over force 13) and unit labels; coherence, when the FRF
     carries it, follows as function-type-6 datasets for the same DOFs.
+
+    Examples
+    --------
+    Binary UFF58 holds the values in double precision:
+
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel
+    >>> h = ModalModel.from_modes(x=[(900.0, 0.03, 1e7)]).frf(np.linspace(10.0, 2000.0, 200), "x")
+    >>> from spindlekit.measurement.fileformats import read_uff58, write_uff58
+    >>> back = read_uff58(write_uff58(h, "tip.uff", binary=True))
+    >>> back.outputs, back.units, bool(np.array_equal(back.values, h.values))
+    (['x'], 'm/N', True)
     """
     import pyuff
 
@@ -278,6 +317,17 @@ def read_uff58(path: str | Path, units: str | None = None) -> FRF:
     units
         Units of the values when the file does not state them (no unit labels
         and an unknown ordinate data type).
+
+    Examples
+    --------
+    See :func:`write_uff58`.
+
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel
+    >>> h = ModalModel.from_modes(x=[(900.0, 0.03, 1e7)]).frf(np.linspace(10.0, 2000.0, 200), "x")
+    >>> from spindlekit.measurement.fileformats import read_uff58, write_uff58
+    >>> read_uff58(write_uff58(h, "tip.uff"))
+    <FRF x / x, 200 lines 10-2000 Hz, m/N>
     """
     import pyuff
 
@@ -352,7 +402,22 @@ _LIST_SEPARATOR = "; "
 
 
 def write_csv(frf: FRF, path: str | Path) -> Path:
-    """Write an FRF as CSV (see the module notes for the layout); returns the path."""
+    """Write an FRF as CSV (see the module notes for the layout); returns the path.
+
+    Examples
+    --------
+
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel
+    >>> h = ModalModel.from_modes(x=[(900.0, 0.03, 1e7)]).frf(np.linspace(10.0, 2000.0, 200), "x")
+    >>> from spindlekit.measurement.fileformats import write_csv
+    >>> print("\\n".join(write_csv(h, "tip.csv").read_text().splitlines()[2:7]))
+    # units: m/N
+    # outputs: x
+    # inputs: x
+    frequency_hz,real_m/N,imag_m/N
+    10.0,1.0001230274246876e-07,-6.668310097658122e-11
+    """
     owner = "write_csv"
     path = _path(owner, path, must_exist=False)
     frf = to_si(frf, owner)
@@ -440,6 +505,18 @@ def read_csv(path: str | Path, units: str | None = None, output: str = "x", inpu
     Accepts the layout :func:`write_csv` writes (and ``spindlekit frf --csv``),
     and a bare ``frequency, real, imaginary`` table with or without a header,
     whose units then come from the header (``real_um/N``) or ``units``.
+
+    Examples
+    --------
+    A file from elsewhere, in um/N: the values come back in m/N:
+
+    >>> from pathlib import Path
+    >>> from spindlekit.measurement.fileformats import read_csv
+    >>> path = Path("probe.csv")
+    >>> _ = path.write_text("frequency_hz,real,imag\\n100,0.5,-0.1\\n200,0.4,-0.3\\n")
+    >>> h = read_csv(path, units="um/N")
+    >>> h.units, complex(h.values[0])
+    ('m/N', (5e-07-1e-07j))
 
     Parameters
     ----------
@@ -559,6 +636,16 @@ def write_tab_frf(frf: FRF, path: str | Path, header: bool = False) -> Path:
 
     The format holds a single direct or cross receptance and no coherence
     (dropped with a log message). ``header`` adds a first line naming the columns.
+
+    Examples
+    --------
+
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel
+    >>> h = ModalModel.from_modes(x=[(900.0, 0.03, 1e7)]).frf(np.linspace(10.0, 2000.0, 200), "x")
+    >>> from spindlekit.measurement.fileformats import write_tab_frf
+    >>> write_tab_frf(h, "tip.frf", header=True).read_text().splitlines()[0]
+    'Frequency [Hz]\\tReal [m/N]\\tImaginary [m/N]'
     """
     owner = "write_tab_frf"
     path = _path(owner, path, must_exist=False)
@@ -585,6 +672,18 @@ def read_tab_frf(path: str | Path, output: str = "x", input: str | None = None, 
     Header lines before the data and comment lines starting with ``#``, ``%``
     or ``//`` are skipped; a non-numeric line inside the data is an error.
     Columns may also be separated by blanks.
+
+    Examples
+    --------
+    Header lines are skipped; blanks separate the columns as tabs do:
+
+    >>> from pathlib import Path
+    >>> from spindlekit.measurement.fileformats import read_tab_frf
+    >>> path = Path("tool.frf")
+    >>> _ = path.write_text("Frequency Real Imaginary\\n100 1e-7 -2e-8\\n200 2e-7 -5e-8\\n")
+    >>> h = read_tab_frf(path)
+    >>> h.freqs, h.values.imag
+    (array([100., 200.]), array([-2.e-08, -5.e-08]))
 
     Parameters
     ----------

@@ -189,7 +189,22 @@ def _physical(poles: np.ndarray, freqs: np.ndarray) -> tuple[np.ndarray, np.ndar
 
 @dataclass
 class StabilisationDiagram:
-    """Poles of LSCF fits of increasing order and their stability from one order to the next."""
+    """Poles of LSCF fits of increasing order and their stability from one order to the next.
+
+    Examples
+    --------
+    On the noise-free receptance of two modes the poles stand still from
+    low orders on, and the clusters are the two modes:
+
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel
+    >>> true = ModalModel.from_modes(x=[(600.0, 0.02, 2e7), (1500.0, 0.03, 5e7)])
+    >>> h = true.frf(np.linspace(100.0, 2500.0, 1201), "x")
+    >>> from spindlekit.measurement import stabilisation
+    >>> diagram = stabilisation(h, max_order=20)
+    >>> [(round(f, 3), round(zeta, 5)) for f, zeta, count in diagram.modes()]
+    [(600.0, 0.02), (1500.0, 0.03)]
+    """
 
     orders: np.ndarray
     """Denominator orders."""
@@ -283,6 +298,19 @@ def stabilisation(frf: "Measured", max_order: int = 40, freq_range: tuple[float,
                   weighting: str = "auto", freq_tol: float = 0.01, damping_tol: float = 0.05, *,
                   progress: ProgressArgument = None) -> StabilisationDiagram:
     """Stabilisation diagram of LSCF fits of orders 2..``max_order``.
+
+    Examples
+    --------
+    See :class:`StabilisationDiagram`:
+
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel
+    >>> true = ModalModel.from_modes(x=[(600.0, 0.02, 2e7), (1500.0, 0.03, 5e7)])
+    >>> h = true.frf(np.linspace(100.0, 2500.0, 1201), "x")
+    >>> from spindlekit.measurement import stabilisation
+    >>> diagram = stabilisation(h, max_order=20)
+    >>> diagram.orders[[0, -1]], len(diagram.modes())
+    (array([ 2, 20]), 2)
 
     Parameters
     ----------
@@ -410,7 +438,23 @@ def _peak_poles(data: _Data, n_modes: int | None, min_prominence: float) -> tupl
 # the result -------------------------------------------------------------------------------------
 @dataclass
 class ModalFit:
-    """Identified modes of an FRF, with residual terms and fit quality."""
+    """Identified modes of an FRF, with residual terms and fit quality.
+
+    Examples
+    --------
+    The fit of a two-mode receptance, and what it holds:
+
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel
+    >>> true = ModalModel.from_modes(x=[(600.0, 0.02, 2e7), (1500.0, 0.03, 5e7)])
+    >>> h = true.frf(np.linspace(100.0, 2500.0, 1201), "x")
+    >>> from spindlekit.measurement import fit
+    >>> result = fit(h, 2)
+    >>> result.n_modes, result.outputs, bool(result.frac[0, 0] > 1 - 1e-12)
+    (2, ['x'], True)
+    >>> bool(np.allclose(result.frf(residuals=False).values, h.values, rtol=1e-8))
+    True
+    """
 
     frequencies: np.ndarray
     """Natural frequencies, Hz."""
@@ -604,6 +648,20 @@ def fit(
 ) -> ModalFit:
     """Identify modal parameters from a receptance.
 
+    Examples
+    --------
+    Two modes, identified from their exact receptance: frequencies, damping
+    ratios and modal stiffnesses come back to round-off:
+
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel
+    >>> true = ModalModel.from_modes(x=[(600.0, 0.02, 2e7), (1500.0, 0.03, 5e7)])
+    >>> h = true.frf(np.linspace(100.0, 2500.0, 1201), "x")
+    >>> from spindlekit.measurement import fit
+    >>> result = fit(h, 2)
+    >>> [f"{x:.6g}" for x in (*result.frequencies, *result.damping_ratios, *result.modal_stiffness())]
+    ['600', '1500', '0.02', '0.03', '2e+07', '5e+07']
+
     Parameters
     ----------
     frf
@@ -709,6 +767,20 @@ def peak_picking(frf: "Measured", n_modes: int | None = None, freq_range: tuple[
 
     Parameters as :func:`fit`; the frequencies are those of the lines at the
     peaks (no interpolation), so their resolution is the line spacing.
+
+    Examples
+    --------
+    The quick start is close, not exact: its half-power damping and
+    quadrature stiffness are biased by the other mode and the line spacing:
+
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel
+    >>> true = ModalModel.from_modes(x=[(600.0, 0.02, 2e7), (1500.0, 0.03, 5e7)])
+    >>> h = true.frf(np.linspace(100.0, 2500.0, 1201), "x")
+    >>> from spindlekit.measurement import peak_picking
+    >>> quick = peak_picking(h)
+    >>> [f"{x:.3g}" for x in (*quick.frequencies, *quick.damping_ratios, *quick.modal_stiffness())]
+    ['600', '1.5e+03', '0.02', '0.03', '2e+07', '4.99e+07']
     """
     return fit(frf, n_modes, method="peak", freq_range=freq_range, refine=False, lower_residual=False,
                upper_residual=False, min_prominence=min_prominence, weighting="uniform")
@@ -734,6 +806,19 @@ def modal_model_from_frf(
     be a dict per direction; ``options`` go to :func:`fit`. The model's label
     states the fit quality; for the modal constants, residuals and diagram
     call :func:`fit` directly.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel
+    >>> from spindlekit.measurement import modal_model_from_frf
+    >>> true = ModalModel.from_modes(x=[(600.0, 0.02, 2e7)], y=[(650.0, 0.025, 3e7)])
+    >>> f = np.linspace(100.0, 2000.0, 951)
+    >>> model = modal_model_from_frf(x=true.frf(f, "x"), y=true.frf(f, "y"), n_modes=1)
+    >>> model
+    <ModalModel 2 modes in x/y: 600.0 Hz, 650.0 Hz>
+    >>> [f"{k:.6g}" for k in (*model.modal_stiffness("x"), *model.modal_stiffness("y"))]
+    ['2e+07', 'inf', 'inf', '3e+07']
     """
     from spindlekit.results.modal import ModalModel
 
@@ -770,6 +855,20 @@ def compare_models(fitted: "ModalModel", reference: "ModalModel", direction: str
 
     Returns, per reference mode acting in ``direction``, the fitted match and
     the relative errors of frequency, damping ratio and modal stiffness.
+
+    Examples
+    --------
+    A fitted model against the one its data came from:
+
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel
+    >>> from spindlekit.measurement import modal_model_from_frf
+    >>> from spindlekit.measurement.identify import compare_models
+    >>> true = ModalModel.from_modes(x=[(600.0, 0.02, 2e7), (1500.0, 0.03, 5e7)])
+    >>> fitted = modal_model_from_frf(x=true.frf(np.linspace(100.0, 2500.0, 1201), "x"), n_modes=2)
+    >>> rows = compare_models(fitted, true)
+    >>> [row["frequency"] for row in rows], max(abs(row["stiffness_error"]) for row in rows) < 1e-9
+    ([600.0, 1500.0], True)
     """
     rows = []
     ref_k, fit_k = reference.modal_stiffness(direction), fitted.modal_stiffness(direction)

@@ -66,6 +66,14 @@ class Recording:
         Sampling rate, Hz.
     channels
         Channel names.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from spindlekit.measurement import Recording
+    >>> record = Recording(np.zeros((2048, 2)), fs=10240.0, channels=["force", "acceleration"])
+    >>> record.duration, record["acceleration"].shape, float(record.time[1])          # 2048 / 10240 s
+    (0.2, (2048,), 9.765625e-05)
     """
 
     data: np.ndarray
@@ -134,6 +142,19 @@ def read_signals(path: str | Path, fs: float | None = None, scale: Sequence[floa
     is normalised to full scale +-1 before ``scale`` applies, so ``scale`` is
     the physical value at full scale (e.g. N and m/s^2 per full scale from
     the data acquisition's calibration).
+
+    Examples
+    --------
+    A CSV with a time column gives its own sampling rate; the values come
+    back exactly (they are written with ``repr``):
+
+    >>> import numpy as np
+    >>> from spindlekit.measurement import Recording, read_signals, write_signals
+    >>> samples = np.column_stack([np.sin(np.arange(100) / 5.0), np.cos(np.arange(100) / 5.0)])
+    >>> path = write_signals(Recording(samples, 5000.0, ["force", "response"]), "tap.csv")
+    >>> back = read_signals(path)
+    >>> back.channels, round(back.fs, 6), bool(np.array_equal(back.data, samples))
+    (['force', 'response'], 5000.0, True)
 
     Parameters
     ----------
@@ -238,6 +259,16 @@ def write_signals(recording: Recording, path: str | Path) -> Path:
     Both hold the samples in double precision. A WAV file has no channel
     names and needs an integer sampling rate. The file is written to a
     temporary name and renamed when complete (:mod:`spindlekit.files`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from spindlekit.measurement import Recording, write_signals
+    >>> path = write_signals(Recording(np.array([[1.0, 2.0], [3.0, 4.0]]), 1000.0, ["a", "b"]), "two.csv")
+    >>> print(path.read_text().strip())
+    time_s,a,b
+    0.0,1.0,2.0
+    0.001,3.0,4.0
     """
     owner = "write_signals"
     checks.instance(owner, "recording", recording, Recording, "a Recording")
@@ -269,7 +300,21 @@ def write_signals(recording: Recording, path: str | Path) -> Path:
 # impacts -----------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Impact:
-    """One hammer impact found in a force record."""
+    """One hammer impact found in a force record.
+
+    Examples
+    --------
+    The impacts a tap test estimate found (see :func:`analyse_impact`): one
+    block of 0.25 s, 5120 samples at 20480 Hz, apart:
+
+    >>> from spindlekit import ModalModel
+    >>> from spindlekit.measurement import frf_estimate, simulate_tap_test
+    >>> record = simulate_tap_test(ModalModel.from_modes(x=[(900.0, 0.03, 1e7)]), 20480.0, 0.25, n_impacts=3)
+    >>> impacts = frf_estimate(record["force"], record["displacement"], record.fs, record_length=0.25,
+    ...                        freq_range=(100.0, 3000.0)).impacts
+    >>> [i.double_hit for i in impacts], impacts[1].start - impacts[0].start
+    ([False, False, False], 5120)
+    """
 
     start: int
     """Index of the block's first sample in the record."""
@@ -297,6 +342,23 @@ def analyse_impact(force: np.ndarray, fs: float, start: int = 0, double_hit_leve
 
     A double hit is any force above ``double_hit_level`` times the peak later
     than one pulse duration after the main pulse has ended.
+
+    Examples
+    --------
+    A half-sine hammer pulse of 100 N over 0.2 ms (10 samples at 50 kHz, of
+    which 9 lie above 2 % of the peak), then the same with a rebound of 40 %:
+
+    >>> import numpy as np
+    >>> fs = 50000.0
+    >>> t = np.arange(2500) / fs
+    >>> def pulse(start, duration=2e-4):
+    ...     return np.where((t >= start) & (t <= start + duration), np.sin(np.pi * (t - start) / duration), 0.0)
+    >>> from spindlekit.measurement.signals import analyse_impact
+    >>> clean = analyse_impact(100.0 * pulse(1e-3), fs)
+    >>> print(f"{clean.peak_force:.1f} N, {clean.pulse_duration * 1e3:.2f} ms, double hit: {clean.double_hit}")
+    100.0 N, 0.18 ms, double hit: False
+    >>> analyse_impact(100.0 * pulse(1e-3) + 40.0 * pulse(1.8e-3), fs).double_hit
+    True
     """
     peak, first, last = _pulse(force)
     duration = (last - first + 1) / fs
@@ -314,6 +376,21 @@ def split_impacts(force: np.ndarray, fs: float, record_length: float, pretrigger
     the record's largest force; its block starts ``pretrigger`` seconds
     earlier and lasts ``record_length`` seconds; the next trigger is searched
     after the block. A last block cut short by the end of the record is dropped.
+
+    Examples
+    --------
+    Three impacts 10 ms apart, cut into blocks of 8 ms starting 0.2 ms
+    before each trigger:
+
+    >>> import numpy as np
+    >>> fs = 50000.0
+    >>> t = np.arange(2500) / fs
+    >>> def pulse(start, duration=2e-4):
+    ...     return np.where((t >= start) & (t <= start + duration), np.sin(np.pi * (t - start) / duration), 0.0)
+    >>> from spindlekit.measurement.signals import split_impacts
+    >>> force = 100.0 * (pulse(1e-3) + pulse(11e-3) + pulse(21e-3))
+    >>> split_impacts(force, fs, record_length=8e-3, pretrigger=2e-4)       # sample 51 is the first above 10 %
+    [41, 541, 1041]
     """
     owner = "split_impacts"
     checks.positive(owner, "record_length", record_length)
@@ -354,7 +431,25 @@ def _force_window(n: int, last: int, pulse_samples: int) -> np.ndarray:
 
 @dataclass
 class FRFEstimate:
-    """An FRF estimated from impacts, with what the estimate rests on."""
+    """An FRF estimated from impacts, with what the estimate rests on.
+
+    Examples
+    --------
+    Three clean impacts on a one-mode structure: coherence 1, and H1 equal
+    to H2 (``H1 = gamma^2 H2``):
+
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel
+    >>> from spindlekit.measurement import frf_estimate, simulate_tap_test
+    >>> tip = ModalModel.from_modes(x=[(900.0, 0.03, 1e7)])
+    >>> record = simulate_tap_test(tip, fs=20480.0, record_length=0.25, n_impacts=3)
+    >>> estimate = frf_estimate(record["force"], record["displacement"], record.fs, record_length=0.25,
+    ...                         freq_range=(100.0, 3000.0))
+    >>> estimate.n_averages, bool(estimate.coherence.min() > 0.9999)
+    (3, True)
+    >>> bool(np.allclose(estimate.h1.values, estimate.h2.values, rtol=1e-3))
+    True
+    """
 
     h1: FRF
     """H1 estimate (receptance, with coherence)."""
@@ -497,6 +592,24 @@ def frf_estimate(
     -------
     FRFEstimate
         H1 and H2 receptances (m/N) with coherence, and the impacts used.
+
+    Examples
+    --------
+    A simulated tap test on a known mode gives that mode's receptance back
+    (the hammer excites the band; the response has decayed in each block):
+
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel
+    >>> from spindlekit.measurement import frf_estimate, simulate_tap_test
+    >>> tip = ModalModel.from_modes(x=[(900.0, 0.03, 1e7)])
+    >>> record = simulate_tap_test(tip, fs=20480.0, record_length=0.25, n_impacts=3)
+    >>> estimate = frf_estimate(record["force"], record["displacement"], record.fs, record_length=0.25,
+    ...                         freq_range=(100.0, 3000.0))
+    >>> estimate.frf
+    <FRF x / x, 726 lines 100-3000 Hz, m/N>
+    >>> exact = tip.frf(estimate.frf.freqs, "x").values
+    >>> bool(np.max(np.abs(estimate.frf.values - exact)) < 1e-5 * np.max(np.abs(exact)))
+    True
     """
     owner = "frf_estimate"
     fs = checks.positive(owner, "fs", fs)
@@ -585,7 +698,24 @@ def frf_estimate(
 
 def frf_estimate_from_file(path: str | Path, force: str | int = 0, response: str | int = 1, fs: float | None = None,
                            scale: Sequence[float] | float | None = None, **options) -> FRFEstimate:
-    """:func:`frf_estimate` on two channels of a CSV or WAV record (see :func:`read_signals`)."""
+    """:func:`frf_estimate` on two channels of a CSV or WAV record (see :func:`read_signals`).
+
+    Examples
+    --------
+    The same estimate from the record written to a file:
+
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel
+    >>> from spindlekit.measurement import frf_estimate, simulate_tap_test, write_signals
+    >>> from spindlekit.measurement.signals import frf_estimate_from_file
+    >>> record = simulate_tap_test(ModalModel.from_modes(x=[(900.0, 0.03, 1e7)]), 20480.0, 0.25, n_impacts=2)
+    >>> path = write_signals(record, "tap.csv")
+    >>> band = {"record_length": 0.25, "freq_range": (100.0, 3000.0)}
+    >>> from_file = frf_estimate_from_file(path, force="force", response="displacement", **band)
+    >>> direct = frf_estimate(record["force"], record["displacement"], record.fs, **band)
+    >>> bool(np.allclose(from_file.frf.values, direct.frf.values, rtol=1e-12))
+    True
+    """
     recording = read_signals(path, fs=fs, scale=scale)
     return frf_estimate(recording[force], recording[response], recording.fs, **options)
 
@@ -607,6 +737,22 @@ def stepped_sine_frf(
     ``H = (X / F) exp(i phase)``, with the phase of the response relative to
     the force in degrees (a receptance lags: 0 well below, -180 well above a
     resonance). Mobility and accelerance amplitudes are converted to receptance.
+
+    Examples
+    --------
+    Amplitudes and phases read off a shaker sweep of a known mode, as
+    displacement and as velocity (divided by ``i w``): both give its receptance:
+
+    >>> import numpy as np
+    >>> from spindlekit import ModalModel
+    >>> from spindlekit.measurement.signals import stepped_sine_frf
+    >>> f = np.array([100.0, 900.0, 2000.0])
+    >>> h = ModalModel.from_modes(x=[(900.0, 0.03, 1e7)]).frf(f, "x").values
+    >>> shaker = stepped_sine_frf(f, 50.0 * np.abs(h), np.degrees(np.angle(h)), force_amplitude=50.0)
+    >>> v = 2j * np.pi * f * h
+    >>> vibrometer = stepped_sine_frf(f, np.abs(v), np.degrees(np.angle(v)), response_units="velocity")
+    >>> bool(np.allclose(shaker.values, h)), bool(np.allclose(vibrometer.values, h)), vibrometer.units
+    (True, True, 'm/N')
     """
     owner = "stepped_sine_frf"
     freqs = np.asarray(freqs, dtype=float)
@@ -654,6 +800,17 @@ def simulate_tap_test(
     (``exp(-sigma T) < 1e-10``) and cut to the block. The blocks follow one
     another (each impact waits for the previous response to decay), and the
     record runs on for a tenth of a block after the last one.
+
+    Examples
+    --------
+    Three impacts of 0.25 s and the tenth of a block that follows:
+
+    >>> from spindlekit import ModalModel
+    >>> from spindlekit.measurement import simulate_tap_test
+    >>> record = simulate_tap_test(ModalModel.from_modes(x=[(900.0, 0.03, 1e7)]), fs=20480.0, record_length=0.25,
+    ...                            n_impacts=3)
+    >>> record.channels, record.n_samples == int(3.1 * 0.25 * 20480)
+    (['force', 'displacement'], True)
 
     Parameters
     ----------
