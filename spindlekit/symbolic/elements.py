@@ -104,6 +104,20 @@ def euler_bernoulli() -> ElementMatrices:
     DOFs as :func:`timoshenko`; ``U = EI/2 (ux''^2 + uy''^2) + P/2 (ux'^2 +
     uy'^2)``, ``T = rhoA/2 (ux.^2 + uy.^2)``. A derivation of its own (the
     Timoshenko element's ``Phi -> 0`` limit is checked against it).
+
+    Examples
+    --------
+    The textbook ``12 EI / L^3`` and ``6 EI / L^2``; and the Timoshenko
+    element without shear and rotary inertia is this one:
+
+    >>> import sympy as sp
+    >>> from spindlekit import symbolic
+    >>> el = symbolic.euler_bernoulli()
+    >>> el.stiffness[0, 0], el.stiffness[0, 3]
+    (12*EI/L**3, 6*EI/L**2)
+    >>> phi = sp.Symbol("Phi", nonnegative=True)
+    >>> sp.simplify(symbolic.timoshenko().stiffness.subs(phi, 0) - el.stiffness) == sp.zeros(8, 8)
+    True
     """
     ux, uy = field("ux"), field("uy")
     hermite = shapes.hermite()
@@ -116,7 +130,18 @@ def euler_bernoulli() -> ElementMatrices:
 
 @_library
 def bar() -> ElementMatrices:
-    """Axial bar element, linear ``uz``: DOFs ``(uz1, uz2)``, ``U = EA/2 uz'^2``, ``T = rhoA/2 uz.^2``."""
+    """Axial bar element, linear ``uz``: DOFs ``(uz1, uz2)``, ``U = EA/2 uz'^2``, ``T = rhoA/2 uz.^2``.
+
+    Examples
+    --------
+    Archer's consistent mass, ``rhoA L / 6 [[2, 1], [1, 2]]``:
+
+    >>> from spindlekit import symbolic
+    >>> symbolic.bar().mass
+    Matrix([
+    [L*rhoA/3, L*rhoA/6],
+    [L*rhoA/6, L*rhoA/3]])
+    """
     uz = field("uz")
     return from_energy("bar element", {"uz": shapes.linear()}, ("uz1", "uz2"), EA / 2 * uz.diff(z) ** 2,
                        rhoA / 2 * uz.diff(t) ** 2, reference="archer1963", cache=False)
@@ -132,6 +157,21 @@ def interface_layer() -> ElementMatrices:
     fields use the cubic Hermite interpolation::
 
         U = k_t/2 ((ux_o - ux_i)^2 + (uy_o - uy_i)^2) + k_r/2 ((rx_o - rx_i)^2 + (ry_o - ry_i)^2)
+
+    Examples
+    --------
+    The translational term is the Hermite consistent-mass pattern times
+    ``k_t`` (``13 L / 35``) plus the rotational ``6 k_r / (5 L)``; moving both
+    beams together stores no energy:
+
+    >>> import sympy as sp
+    >>> from spindlekit import symbolic
+    >>> el = symbolic.interface_layer()
+    >>> el.stiffness[0, 0]
+    13*L*k_t/35 + 6*k_r/(5*L)
+    >>> together = sp.Matrix([1 if d.split(".")[1] in ("ux1", "ux2") else 0 for d in el.dofs])
+    >>> el.stiffness * together == sp.zeros(16, 1)
+    True
     """
     fields = {}
     for body, offset in (("outer", 0), ("inner", 8)):
@@ -169,6 +209,20 @@ def tapered_timoshenko() -> ElementMatrices:
     ``Phi`` of a representative section (the FE model uses the element's
     mean ``EI`` and ``kGA``); the energies are those of :func:`timoshenko`
     with the varying section.
+
+    Examples
+    --------
+    With a uniform section (the element's stored limit) the first entry is
+    the Timoshenko element's:
+
+    >>> import sympy as sp
+    >>> from spindlekit import symbolic
+    >>> el = symbolic.tapered_timoshenko()
+    >>> (limit,) = el.limits
+    >>> limit.statement
+    'a uniform section gives the Timoshenko element'
+    >>> sp.factor(el.stiffness[0, 0].subs(limit.subs))
+    12*EI/(L**3*(Phi + 1))
     """
     strain, kinetic = _shaft_energies(_law("EI"), _law("kGA"), _law("rhoA"), _law("rhoI"), _law("rhoJ"))
     uniform = {**_uniform("EI", EI), **_uniform("kGA", 12 * EI / (Phi * L**2)), **_uniform("rhoA", rhoA),
@@ -182,7 +236,20 @@ def tapered_timoshenko() -> ElementMatrices:
 
 @_library
 def tapered_bar() -> ElementMatrices:
-    """Axial bar element with ``EA`` and ``rhoA`` quadratic in ``z/L`` (a linearly tapered hollow circle)."""
+    """Axial bar element with ``EA`` and ``rhoA`` quadratic in ``z/L`` (a linearly tapered hollow circle).
+
+    Examples
+    --------
+    With linear shape functions the stiffness is the mean of ``EA`` over
+    the element divided by ``L``, ``(EA_0 + EA_1 / 2 + EA_2 / 3) / L``:
+
+    >>> import sympy as sp
+    >>> from spindlekit import symbolic
+    >>> el = symbolic.tapered_bar()
+    >>> ea = sp.symbols("EA_0:3", real=True)
+    >>> sp.simplify(el.stiffness[0, 0] - (ea[0] + ea[1] / 2 + ea[2] / 3) / symbolic.L)
+    0
+    """
     uz = field("uz")
     return from_energy(
         "tapered bar element", {"uz": shapes.linear()}, ("uz1", "uz2"), _law("EA") / 2 * uz.diff(z) ** 2,

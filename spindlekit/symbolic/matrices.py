@@ -42,7 +42,15 @@ class Derivation:
 
 @dataclass(frozen=True, eq=False)
 class Limit:
-    """A limit in which the element must become another library element: ``subs`` applied, then compared."""
+    """A limit in which the element must become another library element: ``subs`` applied, then compared.
+
+    Examples
+    --------
+    >>> from spindlekit import symbolic
+    >>> (limit,) = symbolic.tapered_bar().limits
+    >>> limit.statement, limit.element, limit.matrices
+    ('a uniform section gives the bar element', 'bar', ('stiffness', 'mass'))
+    """
 
     statement: str
     subs: Mapping[sp.Symbol, sp.Expr]

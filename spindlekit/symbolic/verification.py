@@ -59,7 +59,15 @@ _PLANES = {
 
 @dataclass(frozen=True)
 class CheckResult:
-    """One check: the statement, whether it holds, its residual and how it was evaluated."""
+    """One check: the statement, whether it holds, its residual and how it was evaluated.
+
+    Examples
+    --------
+    >>> from spindlekit import symbolic
+    >>> result = symbolic.check(symbolic.bar())["M is positive definite"]
+    >>> result.passed, result.detail.startswith("smallest/largest eigenvalue 3.33e-01")     # eigenvalues 1/6 and 1/2
+    (True, True)
+    """
 
     name: str
     passed: bool
@@ -74,7 +82,17 @@ class CheckResult:
 
 @dataclass(frozen=True)
 class CheckReport:
-    """The checks of one element; iterable, and indexable by statement."""
+    """The checks of one element; iterable, and indexable by statement.
+
+    Examples
+    --------
+    >>> from spindlekit import symbolic
+    >>> report = symbolic.check(symbolic.bar())
+    >>> report.summary().splitlines()[0]
+    'bar element: 13 checks, all passed'
+    >>> report.failed, "K equals bar stiffness of J. S. Archer (archer1963)" in [r.name for r in report]
+    ([], True)
+    """
 
     element: str
     results: tuple[CheckResult, ...]
