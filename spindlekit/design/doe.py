@@ -43,7 +43,22 @@ THESIS_COLUMNS = (1, 2, 3, 4, 5)
 
 
 def taguchi_l27() -> np.ndarray:
-    """The standard Taguchi L27 array, ``(27, 13)`` levels 0, 1, 2."""
+    """The standard Taguchi L27 array, ``(27, 13)`` levels 0, 1, 2.
+
+    Examples
+    --------
+    Any two columns are orthogonal: each of the nine level pairs occurs
+    three times:
+
+    >>> import numpy as np
+    >>> from spindlekit.design import taguchi_l27
+    >>> array = taguchi_l27()
+    >>> array.shape
+    (27, 13)
+    >>> pairs = [np.bincount(3 * array[:, i] + array[:, j], minlength=9) for i in range(13) for j in range(i + 1, 13)]
+    >>> bool(np.all(np.array(pairs) == 3))
+    True
+    """
     base = np.array([(a, b, c) for a in range(3) for b in range(3) for c in range(3)])
     return (base @ np.array(L27_COLUMNS).T) % 3
 
@@ -58,6 +73,19 @@ class TaguchiDesign:
         ``name -> (level 1, level 2, level 3)``, in the order of the columns.
     columns
         The 1-based L27 columns of the factors (default: the thesis's 1-5).
+
+    Examples
+    --------
+    Two factors on columns 1 and 2: 27 runs, each level of each factor in
+    nine of them:
+
+    >>> import numpy as np
+    >>> from spindlekit.design import TaguchiDesign
+    >>> design = TaguchiDesign({"overhang": (0.06, 0.08, 0.1), "diameter": (0.01, 0.012, 0.016)})
+    >>> design.columns, len(design.points()), design.points()[3], design.points()[9]     # rows (a, b, c): (0, 1, 0), (1, 0, 0)
+    ((1, 2), 27, {'overhang': 0.06, 'diameter': 0.012}, {'overhang': 0.08, 'diameter': 0.01})
+    >>> [np.bincount(column).tolist() for column in design.levels.T]
+    [[9, 9, 9], [9, 9, 9]]
     """
 
     factors: Mapping[str, Sequence[Any]]
@@ -110,7 +138,21 @@ class AnovaRow:
 
 @dataclass(frozen=True)
 class AnovaTable:
-    """Analysis of variance of a response over the main effects of the factors."""
+    """Analysis of variance of a response over the main effects of the factors.
+
+    Examples
+    --------
+    A response that is a sum of the factors' effects, ``y = 3 a + b``: the
+    first carries nine tenths of the variance, nothing is left as residual:
+
+    >>> from spindlekit.design import TaguchiDesign, anova
+    >>> levels = TaguchiDesign({"a": (0, 1, 2), "b": (0, 1, 2)}).levels
+    >>> table = anova(levels, 3 * levels[:, 0] + levels[:, 1], ["a", "b"])
+    >>> [(row.source, round(float(row.contribution), 6)) for row in table.rows]
+    [('a', 90.0), ('b', 10.0), ('residual error', 0.0), ('total', 100.0)]
+    >>> table["a"].dof, table["residual error"].dof
+    (2, 22)
+    """
 
     response: str
     rows: tuple[AnovaRow, ...]
@@ -147,6 +189,35 @@ TRANSFORMS = {"none": lambda y: y, "log10": np.log10}
 def anova(levels: np.ndarray, response: np.ndarray, names: Sequence[str], *, response_name: str = "response",
           transform: str = "none") -> AnovaTable:
     """Main-effects ANOVA of a response over factors with level indices per run.
+
+    Examples
+    --------
+    The log10 of a tool's tip stiffness, ``log10(3 E pi / 64) + 4 log10 d - 3 log10 L``,
+    is a sum of the factors' effects: its ANOVA has no residual, and the
+    shares are those of the two terms' variances:
+
+    >>> import math
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> def tool(overhang=0.1, diameter=0.012):
+    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
+    ...     asm = sk.Assembly("tool")
+    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
+    ...     asm.connect(Clamp("collet").a, beam.a)
+    ...     asm.tool_tip = beam.b
+    ...     return asm
+    >>> from spindlekit.design import DesignMetrics, TaguchiDesign, run_taguchi
+    >>> design = TaguchiDesign({"overhang": (0.06, 0.08, 0.1), "diameter": (0.01, 0.012, 0.016)})
+    >>> study = run_taguchi(tool, design, DesignMetrics(names=("static_stiffness",)), executor="serial")
+    >>> def spread(values):                                   # a factor's sum of squares / 27
+    ...     return float(np.var(values))
+    >>> overhang_share = spread(3 * np.log10([0.06, 0.08, 0.1])) / (
+    ...     spread(3 * np.log10([0.06, 0.08, 0.1])) + spread(4 * np.log10([0.01, 0.012, 0.016])))
+    >>> table = study.anova("static_stiffness", transform="log10")       # TaguchiStudy.anova calls this
+    >>> print(f"{table['overhang'].contribution:.3f} % ({100 * overhang_share:.3f} %), "
+    ...       f"residual below {1e-9:g} %: {table['residual error'].contribution < 1e-9}")
+    39.649 % (39.649 %), residual below 1e-09 %: True
 
     Parameters
     ----------
@@ -236,7 +307,34 @@ def sn_ratio(values: np.ndarray, kind: str = "larger") -> np.ndarray:
 
 @dataclass(frozen=True)
 class ResponseTable:
-    """Mean S/N ratio per factor level with its range (delta) and rank (thesis Tables 3.6, 3.8)."""
+    """Mean S/N ratio per factor level with its range (delta) and rank (thesis Tables 3.6, 3.8).
+
+    Examples
+    --------
+    For "larger is better" ``S/N = 20 log10(y)``; a tool's tip stiffness
+    goes as ``d^4 / L^3``, so the diameter's levels span ``80 log10(16 / 10)`` dB
+    and the overhang's ``60 log10(100 / 60)`` dB:
+
+    >>> import math
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> def tool(overhang=0.1, diameter=0.012):
+    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
+    ...     asm = sk.Assembly("tool")
+    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
+    ...     asm.connect(Clamp("collet").a, beam.a)
+    ...     asm.tool_tip = beam.b
+    ...     return asm
+    >>> from spindlekit.design import DesignMetrics, TaguchiDesign, run_taguchi
+    >>> design = TaguchiDesign({"overhang": (0.06, 0.08, 0.1), "diameter": (0.01, 0.012, 0.016)})
+    >>> study = run_taguchi(tool, design, DesignMetrics(names=("static_stiffness",)), executor="serial")
+    >>> table = study.sn_response("static_stiffness")
+    >>> [round(float(d), 3) for d in table.delta], [round(60 * math.log10(1 / 0.6), 3), round(80 * math.log10(1.6), 3)]
+    ([13.311, 16.33], [13.311, 16.33])
+    >>> table.rank.tolist(), table.best_levels()
+    ([2, 1], {'overhang': 0, 'diameter': 2})
+    """
 
     response: str
     kind: str
@@ -273,7 +371,19 @@ class ResponseTable:
 
 def sn_response(levels: np.ndarray, response: np.ndarray, names: Sequence[str], *, kind: str = "larger",
                 response_name: str = "response") -> ResponseTable:
-    """The S/N response table of a three-level design."""
+    """The S/N response table of a three-level design.
+
+    Examples
+    --------
+    A response ``10^a``: its S/N is ``20 a`` dB, so the level means of ``a``
+    are 0, 20 and 40 dB and the orthogonal factor ``b`` sees their mean:
+
+    >>> from spindlekit.design import TaguchiDesign, sn_response
+    >>> levels = TaguchiDesign({"a": (0, 1, 2), "b": (0, 1, 2)}).levels
+    >>> table = sn_response(levels, 10.0 ** levels[:, 0], ["a", "b"])
+    >>> table.level_means.round(9).tolist()
+    [[0.0, 20.0], [20.0, 20.0], [40.0, 20.0]]
+    """
     levels = np.asarray(levels)
     sn = sn_ratio(response, kind)
     means = np.array([[sn[levels[:, j] == k].mean() for j in range(len(names))] for k in range(3)])
@@ -282,7 +392,30 @@ def sn_response(levels: np.ndarray, response: np.ndarray, names: Sequence[str], 
 
 @dataclass
 class TaguchiStudy:
-    """The runs of a Taguchi design and their metrics, with ANOVA and S/N tables per response."""
+    """The runs of a Taguchi design and their metrics, with ANOVA and S/N tables per response.
+
+    Examples
+    --------
+
+    >>> import math
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> def tool(overhang=0.1, diameter=0.012):
+    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
+    ...     asm = sk.Assembly("tool")
+    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
+    ...     asm.connect(Clamp("collet").a, beam.a)
+    ...     asm.tool_tip = beam.b
+    ...     return asm
+    >>> from spindlekit.design import DesignMetrics, TaguchiDesign, run_taguchi
+    >>> design = TaguchiDesign({"overhang": (0.06, 0.08, 0.1), "diameter": (0.01, 0.012, 0.016)})
+    >>> study = run_taguchi(tool, design, DesignMetrics(names=("static_stiffness",)), executor="serial")
+    >>> len(study.runs), study.table().splitlines()[1]
+    (27, '  1      0.06      0.01              1.4317e+06')
+    >>> print(f"{3 * STEEL.youngs_modulus * math.pi * 0.01**4 / 64 / 0.06**3:.5g} N/m")     # run 1: 3 E I / L^3
+    1.4317e+06 N/m
+    """
 
     design: TaguchiDesign
     runs: SweepResult
@@ -317,6 +450,27 @@ def run_taguchi(
     progress: ProgressArgument = None,
 ) -> TaguchiStudy:
     """Evaluate the 27 runs of a Taguchi design.
+
+    Examples
+    --------
+    See :class:`TaguchiStudy`; the runs follow the array's rows:
+
+    >>> import math
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> def tool(overhang=0.1, diameter=0.012):
+    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
+    ...     asm = sk.Assembly("tool")
+    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
+    ...     asm.connect(Clamp("collet").a, beam.a)
+    ...     asm.tool_tip = beam.b
+    ...     return asm
+    >>> from spindlekit.design import DesignMetrics, TaguchiDesign, run_taguchi
+    >>> design = TaguchiDesign({"overhang": (0.06, 0.08, 0.1), "diameter": (0.01, 0.012, 0.016)})
+    >>> study = run_taguchi(tool, design, DesignMetrics(names=("static_stiffness",)), executor="serial")
+    >>> study.runs.points[:4]
+    [{'overhang': 0.06, 'diameter': 0.01}, {'overhang': 0.06, 'diameter': 0.01}, {'overhang': 0.06, 'diameter': 0.01}, {'overhang': 0.06, 'diameter': 0.012}]
 
     Parameters
     ----------

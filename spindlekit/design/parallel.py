@@ -185,6 +185,15 @@ def evaluate_all(function: Callable[[Any], Any], items: Sequence[Any], executor:
     progress
         ``True`` for a progress bar, or a callable called as
         ``progress(done, total)`` as results come in (:mod:`spindlekit.progress`).
+    Examples
+    --------
+    >>> import math
+    >>> from spindlekit.design import evaluate_all
+    >>> calls = []
+    >>> evaluate_all(math.sqrt, [1.0, 4.0, 9.0], "serial", progress=lambda done, total: calls.append((done, total)))
+    [1.0, 2.0, 3.0]
+    >>> calls
+    [(1, 3), (2, 3), (3, 3)]
     """
     items = list(items)
     if not items:

@@ -48,6 +48,30 @@ class DesignFamily:
         Keywords passed to the builder at every point.
     aliases
         For a base assembly: a name standing for several ``component.parameter`` targets.
+
+    Examples
+    --------
+    From a base assembly, an alias names the parameter it changes; the base
+    stays as it was:
+
+    >>> import math
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> def tool(overhang=0.1, diameter=0.012):
+    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
+    ...     asm = sk.Assembly("tool")
+    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
+    ...     asm.connect(Clamp("collet").a, beam.a)
+    ...     asm.tool_tip = beam.b
+    ...     return asm
+    >>> def euler(overhang, diameter):
+    ...     return 3 * STEEL.youngs_modulus * math.pi * diameter**4 / 64 / overhang**3
+    >>> from spindlekit.design import DesignFamily
+    >>> family = DesignFamily(tool(), aliases={"overhang": ["tool.length"]})
+    >>> family.targets("overhang"), family.build({"overhang": 0.08})["tool"].length, family.base["tool"].length
+    ((('tool', 'length'),), 0.08, 0.1)
+    >>> DesignFamily(tool, fixed={"diameter": 0.01}).build({"overhang": 0.05})["tool"].section.outer_diameter
+    0.01
     """
 
     base: Callable[..., Assembly] | Assembly
@@ -130,6 +154,34 @@ class Evaluation:
 @dataclass
 class SweepResult:
     """Design points and their metrics.
+
+    Examples
+    --------
+
+    >>> import math
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> def tool(overhang=0.1, diameter=0.012):
+    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
+    ...     asm = sk.Assembly("tool")
+    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
+    ...     asm.connect(Clamp("collet").a, beam.a)
+    ...     asm.tool_tip = beam.b
+    ...     return asm
+    >>> def euler(overhang, diameter):
+    ...     return 3 * STEEL.youngs_modulus * math.pi * diameter**4 / 64 / overhang**3
+    >>> from spindlekit.design import DesignMetrics, sweep
+    >>> result = sweep(tool, {"overhang": [0.08, 0.1], "diameter": [0.01, 0.012]},
+    ...                DesignMetrics(names=("static_stiffness",)), executor="serial")
+    >>> print(result.table())
+    overhang  diameter  static_stiffness (N/m)
+        0.08      0.01                6.04e+05
+        0.08     0.012              1.2525e+06
+         0.1      0.01              3.0925e+05
+         0.1     0.012              6.4126e+05
+    >>> point, stiffness = result.best("static_stiffness")     # stiffer is better: short and thick
+    >>> point, round(stiffness / euler(0.08, 0.012), 9)
+    ({'overhang': 0.08, 'diameter': 0.012}, 1.0)
 
     Attributes
     ----------
@@ -234,6 +286,28 @@ def evaluate_points(
         What to compute (default: :class:`DesignMetrics` with all metrics).
     executor, progress
         See :func:`spindlekit.design.parallel.evaluate_all`.
+
+    Examples
+    --------
+    Halving the overhang stiffens the tip eightfold (``L^-3``):
+
+    >>> import math
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> def tool(overhang=0.1, diameter=0.012):
+    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
+    ...     asm = sk.Assembly("tool")
+    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
+    ...     asm.connect(Clamp("collet").a, beam.a)
+    ...     asm.tool_tip = beam.b
+    ...     return asm
+    >>> def euler(overhang, diameter):
+    ...     return 3 * STEEL.youngs_modulus * math.pi * diameter**4 / 64 / overhang**3
+    >>> from spindlekit.design import DesignMetrics, evaluate_points
+    >>> result = evaluate_points(tool, [{"overhang": 0.1}, {"overhang": 0.05}],
+    ...                          DesignMetrics(names=("static_stiffness",)), executor="serial")
+    >>> round(float(result["static_stiffness"][1] / result["static_stiffness"][0]), 9)
+    8.0
     """
     family = as_family(family)
     metrics = DesignMetrics() if metrics is None else metrics
@@ -274,9 +348,30 @@ def sweep(
 
     Examples
     --------
-    >>> from spindlekit.assemblies import maxmill
-    >>> result = sweep(maxmill, {"bearing_span": [0.14, 0.16, 0.18]}, executor="serial")  # doctest: +SKIP
-    >>> result["dominant_frequency"]                                                   # doctest: +SKIP
+    The tip stiffness of a tool over a grid of overhangs and diameters
+    against ``3 E I / L^3``:
+
+    >>> import math
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> def tool(overhang=0.1, diameter=0.012):
+    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
+    ...     asm = sk.Assembly("tool")
+    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
+    ...     asm.connect(Clamp("collet").a, beam.a)
+    ...     asm.tool_tip = beam.b
+    ...     return asm
+    >>> def euler(overhang, diameter):
+    ...     return 3 * STEEL.youngs_modulus * math.pi * diameter**4 / 64 / overhang**3
+    >>> from spindlekit.design import DesignMetrics, sweep
+    >>> result = sweep(tool, {"overhang": [0.08, 0.1], "diameter": [0.01, 0.012]},
+    ...                DesignMetrics(names=("static_stiffness",)), executor="serial")
+    >>> len(result), result.points[1]
+    (4, {'overhang': 0.08, 'diameter': 0.012})
+    >>> exact = [euler(p["overhang"], p["diameter"]) for p in result.points]
+    >>> import numpy as np
+    >>> bool(np.allclose(result["static_stiffness"], exact, rtol=1e-9))
+    True
     """
     if not values:
         raise ParameterError("sweep: parameter 'values' names no parameter")
