@@ -54,6 +54,28 @@ def attach_absorber(assembly: Assembly, site: Site | str | Port | tuple[str, flo
     """A copy of ``assembly`` with a tuned mass absorber (acting in x and y) at ``site``.
 
     The original assembly is not changed.
+
+    Examples
+    --------
+    An undamped absorber tuned to the tool's first mode holds the tip still
+    at that frequency (its apparent stiffness is infinite there):
+
+    >>> import math
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> asm = sk.Assembly("tool")
+    >>> tool = BeamSegment("tool", 0.1, 0.012, material=STEEL.replace(loss_factor=0.002), elements=10)
+    >>> collet = asm.connect(Clamp("collet").a, tool.a)
+    >>> asm.tool_tip = tool.b
+    >>> first = asm.fe().modal_model(tool.b, ("x",), n_modes=1)
+    >>> f1, k1 = first.frequencies[0], first.modal_stiffness("x")[0]
+    >>> m1 = k1 / (2 * math.pi * f1) ** 2                      # the first mode's mass at the tip
+    >>> from spindlekit.design import attach_absorber
+    >>> tuned = attach_absorber(asm, "tool.b", mass=0.002, stiffness=0.002 * (2 * math.pi * f1) ** 2, damping=0.0)
+    >>> h = np.abs(tuned.fe().frf(tool.b, freqs=f1 * np.array([0.9, 1.0, 1.1])).values)
+    >>> bool(h[1] < 1e-10 * min(h[0], h[2])), sorted(asm.components)                 # the original is unchanged
+    (True, ['collet', 'tool'])
     """
     site = as_site(site)
     new, (port,) = with_sites(assembly, [site])
@@ -70,6 +92,30 @@ class AbsorberDesign:
     computed) the minimum and average stable depths of the spindle without
     and with the absorber, from full FE models; ``frf_*`` the direct
     tool-tip receptances and ``lobes_*`` the stability diagrams (or ``None``).
+
+    Examples
+    --------
+    An absorber of a tenth of the first mode's mass at the tip: tuned, as
+    Den Hartog's rule for a 1-DOF system says, to ``1 / (1 + mu)`` of the
+    mode, it takes the peak down by two orders:
+
+    >>> import math
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> asm = sk.Assembly("tool")
+    >>> tool = BeamSegment("tool", 0.1, 0.012, material=STEEL.replace(loss_factor=0.002), elements=10)
+    >>> collet = asm.connect(Clamp("collet").a, tool.a)
+    >>> asm.tool_tip = tool.b
+    >>> first = asm.fe().modal_model(tool.b, ("x",), n_modes=1)
+    >>> f1, k1 = first.frequencies[0], first.modal_stiffness("x")[0]
+    >>> m1 = k1 / (2 * math.pi * f1) ** 2                      # the first mode's mass at the tip
+    >>> from spindlekit.design import DesignMetrics, tune_absorber
+    >>> mu = 0.1
+    >>> design = tune_absorber(asm, mu * m1, sites=["tool.b"], metrics=DesignMetrics(names=("peak_compliance",), lines=200),
+    ...                        lobes=False, popsize=6, maxiter=30, seed=1)
+    >>> round(1 / (1 + mu), 4), bool(abs(design.tuning_ratio * (1 + mu) - 1) < 0.01), design.peak_reduction > 0.95
+    (0.9091, True, True)
     """
 
     site: Site
@@ -225,6 +271,30 @@ def tune_absorber(
     progress: ProgressArgument = None,
 ) -> AbsorberDesign:
     """Optimise an absorber of given mass: its site, stiffness and damping.
+
+    Examples
+    --------
+    See :class:`AbsorberDesign`; the figures reported come from the full FE
+    model with the absorber attached:
+
+    >>> import math
+    >>> import numpy as np
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> asm = sk.Assembly("tool")
+    >>> tool = BeamSegment("tool", 0.1, 0.012, material=STEEL.replace(loss_factor=0.002), elements=10)
+    >>> collet = asm.connect(Clamp("collet").a, tool.a)
+    >>> asm.tool_tip = tool.b
+    >>> first = asm.fe().modal_model(tool.b, ("x",), n_modes=1)
+    >>> f1, k1 = first.frequencies[0], first.modal_stiffness("x")[0]
+    >>> m1 = k1 / (2 * math.pi * f1) ** 2                      # the first mode's mass at the tip
+    >>> from spindlekit.design import DesignMetrics, tune_absorber
+    >>> mu = 0.1
+    >>> design = tune_absorber(asm, mu * m1, sites=["tool.b"], metrics=DesignMetrics(names=("peak_compliance",), lines=200),
+    ...                        lobes=False, popsize=6, maxiter=30, seed=1)
+    >>> after = design.assembly.fe().frf(tool.b, freqs=design.frf_after.freqs).dominant_peak().magnitude
+    >>> bool(np.isclose(after, design.after["peak_compliance"])), sorted(design.assembly.components)
+    (True, ['absorber', 'collet', 'tool'])
 
     Parameters
     ----------

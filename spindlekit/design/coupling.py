@@ -22,6 +22,19 @@ import numpy as np
 def couple(h_oi: np.ndarray, h_oc: np.ndarray, h_ci: np.ndarray, h_cc: np.ndarray, z: np.ndarray) -> np.ndarray:
     """Receptances ``(n_freq, n_out, n_in)`` with stiffnesses ``z`` to ground at the coupling coordinates.
 
+    Examples
+    --------
+    A spring ``k_g`` to ground on a 1-DOF structure ``1 / (k - m w^2)``
+    adds to its stiffness:
+
+    >>> import numpy as np
+    >>> from spindlekit.design import couple
+    >>> w = 2 * np.pi * np.array([100.0, 300.0])
+    >>> k, m, kg = 4e6, 1.0, 1e6
+    >>> h = (1 / (k - m * w**2))[:, None, None]
+    >>> bool(np.allclose(couple(h, h, h, h, np.full((2, 1), kg))[:, 0, 0], 1 / (k + kg - m * w**2), rtol=1e-12))
+    True
+
     Parameters
     ----------
     h_oi, h_oc, h_ci, h_cc

@@ -59,7 +59,18 @@ STABILITY_METRICS = {"average_stable_depth", "minimum_stable_depth"}
 FREQUENCY_DOMAIN = ("zoa", "zoa3d", "tlusty")
 
 def thesis_slot() -> CuttingProcess:
-    """The thesis's chapter-4 cut: 12 mm 4-flute end mill (65 deg helix), slotting aluminium, down milling."""
+    """The thesis's chapter-4 cut: 12 mm 4-flute end mill (65 deg helix), slotting aluminium, down milling.
+
+    Examples
+    --------
+    >>> from spindlekit.design import thesis_slot
+    >>> slot = thesis_slot()
+    >>> slot.tool
+    EndMill(diameter=0.012, teeth=4, helix_deg=65)
+    >>> import math
+    >>> slot.radial_immersion, slot.milling, math.isclose(slot.exit_angle - slot.entry_angle, math.pi)  # half a turn
+    (1.0, 'down', True)
+    """
     return CuttingProcess(EndMill(0.012, 4, helix_deg=65.0), THESIS_KT, THESIS_KR, radial_immersion=1.0,
                           milling="down")
 
@@ -147,6 +158,26 @@ class DesignMetrics:
         Direction of the direct receptance of the FRF metrics (``"x"`` or ``"y"``).
     speed_rpm
         Spindle speed of the FE model (gyroscopic terms), rpm.
+
+    Examples
+    --------
+    A clamped tool with structural damping ``eta``: its tip stiffness is the
+    FE model's, and its dynamic stiffness (eq. 3.94) that of the first mode,
+    ``eta k_1`` (``Im H = -1 / (eta k_1)`` at resonance):
+
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> from spindlekit.design import DesignMetrics
+    >>> asm = sk.Assembly("tool")
+    >>> tool = BeamSegment("tool", 0.1, 0.012, material=STEEL.replace(loss_factor=0.002), elements=10)
+    >>> collet = asm.connect(Clamp("collet").a, tool.a)
+    >>> asm.tool_tip = tool.b
+    >>> values = DesignMetrics(names=("fundamental_frequency", "static_stiffness", "dynamic_stiffness")).evaluate(asm)
+    >>> fe = asm.fe()
+    >>> k1 = fe.modal_model(tool.b, ("x",), n_modes=1).modal_stiffness("x")[0]
+    >>> print(f"{values['fundamental_frequency']:.1f} Hz, {values['static_stiffness'] / fe.static_stiffness(tool.b):.6f}, "
+    ...       f"{values['dynamic_stiffness'] / (0.002 * k1):.3f}")
+    861.3 Hz, 1.000000, 1.000
     """
 
     names: tuple[str, ...] = METRICS

@@ -73,6 +73,30 @@ class DesignObjective:
 class DesignOptimum:
     """The best design found.
 
+    Examples
+    --------
+    The stiffest tool among standard overhangs and diameters is the shortest
+    and thickest, at ``3 E I / L^3``:
+
+    >>> import math
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> def tool(overhang=0.1, diameter=0.012):
+    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
+    ...     asm = sk.Assembly("tool")
+    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
+    ...     asm.connect(Clamp("collet").a, beam.a)
+    ...     asm.tool_tip = beam.b
+    ...     return asm
+    >>> from spindlekit.design import DesignMetrics, optimize_design
+    >>> best = optimize_design(tool, {}, "static_stiffness", metrics=DesignMetrics(names=("static_stiffness",)),
+    ...                        choices={"overhang": (0.06, 0.08, 0.1), "diameter": (0.01, 0.012)},
+    ...                        executor="serial", popsize=5, maxiter=10, seed=0)
+    >>> best.point, best.maximize
+    ({'overhang': 0.06, 'diameter': 0.012}, True)
+    >>> print(f"{best.value:.6e} {3 * STEEL.youngs_modulus * math.pi * 0.012**4 / 64 / 0.06**3:.6e} N/m")
+    2.968805e+06 2.968805e+06 N/m
+
     Attributes
     ----------
     point
@@ -173,6 +197,29 @@ def optimize_design(
     progress: ProgressArgument = None,
 ) -> DesignOptimum:
     """Optimise design parameters with differential evolution on the physics model.
+
+    Examples
+    --------
+    See :class:`DesignOptimum`; every generation's best is in the history,
+    which never gets worse:
+
+    >>> import math
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> def tool(overhang=0.1, diameter=0.012):
+    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
+    ...     asm = sk.Assembly("tool")
+    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
+    ...     asm.connect(Clamp("collet").a, beam.a)
+    ...     asm.tool_tip = beam.b
+    ...     return asm
+    >>> from spindlekit.design import DesignMetrics, optimize_design
+    >>> best = optimize_design(tool, {}, "static_stiffness", metrics=DesignMetrics(names=("static_stiffness",)),
+    ...                        choices={"overhang": (0.06, 0.08, 0.1), "diameter": (0.01, 0.012)},
+    ...                        executor="serial", popsize=5, maxiter=10, seed=0)
+    >>> history = best.history
+    >>> all(later >= earlier for earlier, later in zip(history, history[1:])), best.evaluations > 0
+    (True, True)
 
     Parameters
     ----------

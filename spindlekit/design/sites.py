@@ -29,6 +29,12 @@ class Site:
 
     Either a station ``distance`` (m) from end ``a`` of the continuum (a
     beam segment, a shaft) ``component``, or a named ``port`` of any component.
+
+    Examples
+    --------
+    >>> from spindlekit.design import Site
+    >>> Site("tool", distance=0.05).label, Site("tool", port="b").label
+    ('tool at 50 mm', 'tool.b')
     """
 
     component: str
@@ -84,7 +90,20 @@ def as_site(site: Site | str | Port | tuple[str, float]) -> Site:
 
 
 def sites_along(assembly: Assembly, components: Sequence[str], pitch: float) -> list[Site]:
-    """Stations every ``pitch`` (m) along continua (beam segments, shafts), ends included, one per axial position."""
+    """Stations every ``pitch`` (m) along continua (beam segments, shafts), ends included, one per axial position.
+
+    Examples
+    --------
+    Every 25 mm along a 100 mm tool, both ends included:
+
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import BeamSegment, Clamp
+    >>> from spindlekit.design import sites_along
+    >>> asm = sk.Assembly("tool")
+    >>> collet = asm.connect(Clamp("collet").a, BeamSegment("tool", 0.1, 0.012).a)
+    >>> [round(s.distance, 6) for s in sites_along(asm, ["tool"], pitch=0.025)]
+    [0.0, 0.025, 0.05, 0.075, 0.1]
+    """
     pitch = checks.positive("sites_along", "pitch", pitch)
     layout = assembly.layout()
     out, taken = [], []
@@ -113,6 +132,20 @@ def _copy(assembly: Assembly, hosts: Sequence[str]) -> Assembly:
 
 
 def with_sites(assembly: Assembly, sites: Sequence[Site]) -> tuple[Assembly, list[Port]]:
-    """A copy of ``assembly`` with a node at every site, and the sites' ports on it."""
+    """A copy of ``assembly`` with a node at every site, and the sites' ports on it.
+
+    Examples
+    --------
+    A node half-way along the tool of a copy; the original keeps its ports:
+
+    >>> import spindlekit as sk
+    >>> from spindlekit.components import BeamSegment, Clamp
+    >>> from spindlekit.design import Site, with_sites
+    >>> asm = sk.Assembly("tool")
+    >>> collet = asm.connect(Clamp("collet").a, BeamSegment("tool", 0.1, 0.012).a)
+    >>> copy, (port,) = with_sites(asm, [Site("tool", distance=0.05)])
+    >>> port, round(copy.layout()[port], 6), sorted(asm["tool"].ports)
+    (<Port tool.at_50mm>, 0.05, ['a', 'b'])
+    """
     new = _copy(assembly, [s.component for s in sites if s.distance is not None])
     return new, [s.resolve(new) for s in sites]
