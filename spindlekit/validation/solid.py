@@ -189,7 +189,8 @@ class SolidModel:
     def _plane(self, builder: MatrixBuilder, plane: str) -> _Plane:
         lateral, rotation, sign = _PLANES[plane]
         mesh = self._beam_mesh
-        k, m = builder.matrices["K"], builder.matrices["M"]
+        # the builder sums into sparse matrices; the lumped parts' beam mesh is small
+        k, m = (builder.matrices[key].toarray() for key in ("K", "M"))
         rows = [i for i, d in enumerate(mesh.dofs) if d.direction in (lateral, rotation)]
         others = [i for i, d in enumerate(mesh.dofs) if d.direction not in (lateral, rotation)]
         if others and (np.any(k[np.ix_(rows, others)]) or np.any(m[np.ix_(rows, others)])):
