@@ -982,7 +982,7 @@ class FEModel:
         if method not in ("auto", "dense", "sparse"):
             raise ParameterError(f"FE model '{self.name}': method must be 'auto', 'dense' or 'sparse', got {method!r}")
         if n is not None and (isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1):
-            raise ParameterError(f"FE model '{self.name}': n must be a positive integer or None, got {n!r}")
+            raise ParameterError(f"FE model '{self.name}': 'n' must be a positive integer or None, got {n!r}")
         if method == "sparse" and n is None:
             raise ParameterError(f"FE model '{self.name}': method 'sparse' finds the lowest modes: give n")
         systems = self._systems
