@@ -185,6 +185,7 @@ def evaluate_all(function: Callable[[Any], Any], items: Sequence[Any], executor:
     progress
         ``True`` for a progress bar, or a callable called as
         ``progress(done, total)`` as results come in (:mod:`spindlekit.progress`).
+
     Examples
     --------
     >>> import math
