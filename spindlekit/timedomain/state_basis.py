@@ -38,6 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from spindlekit.errors import ParameterError
 from spindlekit.timedomain.structure import LinearStructure, output_rows, zero_order_hold
 
 logger = logging.getLogger(__name__)
@@ -221,7 +222,7 @@ def discretised_update(structure: LinearStructure, dt: float, update: str = "aut
     ``row_lo``, ``row_hi`` and ``transform`` (``T``: the state is ``T x``).
     """
     if update not in UPDATES:
-        raise ValueError(f"simulate: parameter 'state_update' must be one of {UPDATES}, got {update!r}")
+        raise ParameterError(f"simulate: parameter 'state_update' must be one of {UPDATES}, got {update!r}")
     phi, gamma = zero_order_hold(structure, dt)
     phi_half, gamma_half = zero_order_hold(structure, dt / 2)
     pd, pv = output_rows(structure)
