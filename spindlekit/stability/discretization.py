@@ -43,6 +43,7 @@ from typing import Callable
 import numba as nb
 import numpy as np
 
+from spindlekit import threads
 from spindlekit.stability.geometry import CuttingGeometry
 from spindlekit.stability.structure import ModalData
 
@@ -439,11 +440,14 @@ def lobes_by_discretization(model: PeriodicModel, monodromies, speeds: np.ndarra
         matrices, sizes = monodromies(model, h[index], depths, damping_factor[index])
         return spectral_radii(matrices, sizes)
 
-    boundary = search_boundary(radius, model.free_decay(speeds), depth_max, depth_steps, tolerance)
-    found = np.nonzero(np.isfinite(boundary.depth))[0]
-    kinds = np.full(speeds.size, "none", dtype=object)
-    freqs = np.full(speeds.size, np.nan)
-    if found.size:
-        matrices, sizes = monodromies(model, h[found], boundary.unstable_depth[found], damping_factor[found])
-        kinds[found], freqs[found] = critical_multipliers(matrices, sizes, model.modes, period[found])
+    # the eigenvalue problems are dense Hessenberg QRs of a few hundred rows, which a second BLAS thread hardly
+    # speeds up on an idle machine and slows down 20 to 70 times on a loaded one
+    with threads.blas(0.0):
+        boundary = search_boundary(radius, model.free_decay(speeds), depth_max, depth_steps, tolerance)
+        found = np.nonzero(np.isfinite(boundary.depth))[0]
+        kinds = np.full(speeds.size, "none", dtype=object)
+        freqs = np.full(speeds.size, np.nan)
+        if found.size:
+            matrices, sizes = monodromies(model, h[found], boundary.unstable_depth[found], damping_factor[found])
+            kinds[found], freqs[found] = critical_multipliers(matrices, sizes, model.modes, period[found])
     return boundary.depth, freqs, kinds.astype(str)

@@ -17,6 +17,19 @@ per speed), the step is the implicit linear map
 
 A delay of ``m + delta`` steps (variable pitch) reads the history by linear
 interpolation between samples.
+
+In modal coordinates ``A0`` is block diagonal (one 2 x 2 block per mode)
+and the cutting terms reach the modes only through the ``d`` tool-tip
+displacements (and velocities, with process damping): ``A_i = L G_i C`` with
+``L = [0; Phi^T]``, ``C = diag(Phi, Phi)`` and the ``d x 2d`` gain
+``G_i = [K_i, -D_i]``. :func:`monodromies` uses that structure
+(:func:`_structured_monodromies`): the ``Phi`` integrals come mode by mode,
+the implicit step is a rank-``2d`` correction of the identity, inverted by
+the Woodbury identity (a ``2d x 2d`` solve), and the step is applied to the
+propagated columns without forming the dense ``2n x 2n`` step matrix. The
+work per step is linear in the modes instead of cubic. ``dense=True`` takes
+the dense kernel (:func:`_monodromies`), the reference the tests compare it
+with (same scheme, equal to round-off).
 """
 
 from __future__ import annotations
@@ -108,15 +121,166 @@ def _monodromies(a0, phi, h, cutting, damping, damping_factor, offsets, groups, 
         sizes[item] = propagate(p, e, table, phi, history, out[item])
 
 
-def monodromies(model: PeriodicModel, h: np.ndarray, depths: np.ndarray, damping_factor: np.ndarray):
-    """Reduced monodromy matrices for items of step ``h`` (s), depth (m) and process damping ``C / V``."""
+@nb.njit(cache=True)
+def _mode_integrals(omegas, zetas, step):
+    """Velocity columns of ``Phi0`` and of the ``Phi1 - Phi2``, ``Phi2 - Phi3``, ``Phi3`` weights, mode by mode.
+
+    Returns ``phi0[r]`` (the 2 x 2 block of mode ``r``) and ``weights[r, w]``
+    (the (displacement, velocity) rows of the start, mid and end weights).
+    """
+    n = omegas.size
+    phi0 = np.empty((n, 2, 2))
+    weights = np.empty((n, 3, 2))
+    for r in range(n):
+        aug = np.zeros((8, 8))
+        aug[0, 1] = step
+        aug[1, 0] = -omegas[r] ** 2 * step
+        aug[1, 1] = -2.0 * zetas[r] * omegas[r] * step
+        for b in range(3):
+            for c in range(2):
+                aug[2 * b + c, 2 * b + 2 + c] = step
+        ex = expm(aug)
+        phi0[r] = ex[:2, :2]
+        for row in range(2):
+            phi1 = ex[row, 3]
+            phi2 = ex[row, 5] / step
+            phi3 = 2.0 * ex[row, 7] / (step * step)
+            weights[r, 0, row] = phi1 - phi2
+            weights[r, 1, row] = phi2 - phi3
+            weights[r, 2, row] = phi3
+    return phi0, weights
+
+
+@nb.njit(cache=True)
+def _outputs(phi, y, out):
+    """``out = C y``: tool-tip displacements (first ``d`` rows) and velocities (last ``d``) of the columns ``y``."""
+    d, n = phi.shape
+    size = y.shape[1]
+    for t in range(2 * d):
+        half = n if t >= d else 0
+        direction = t - d if t >= d else t
+        for c in range(size):
+            out[t, c] = 0.0
+        for r in range(n):
+            w = phi[direction, r]
+            if w != 0.0:
+                for c in range(size):
+                    out[t, c] += w * y[half + r, c]
+
+
+@nb.njit(cache=True)
+def _structured_monodromies(omegas, zetas, phi, h, cutting, damping, damping_factor, offsets, groups, w_start, w_end,
+                            history, out, sizes):
+    n_items = h.size
+    k = cutting.shape[2]
+    n_groups = cutting.shape[1]
+    d, n = phi.shape
+    two_n = 2 * n
+    two_d = 2 * d
+    n_off = offsets.size
+    for item in range(n_items):
+        phi0, weights = _mode_integrals(omegas, zetas, h[item])
+        # W[w] = (velocity column of the weight) Phi^T: how a tool-tip force reaches the modal states
+        w_mat = np.zeros((3, two_n, d))
+        for w in range(3):
+            for r in range(n):
+                for t in range(d):
+                    w_mat[w, r, t] = weights[r, w, 0] * phi[t, r]
+                    w_mat[w, n + r, t] = weights[r, w, 1] * phi[t, r]
+        w_first = w_mat[0] - w_mat[1]  # weight of the step's start value in the state terms: W_start - W_mid
+        gains = np.zeros((k, d, two_d))  # G_i = [K_i, -D_i]
+        for i in range(k):
+            for g in range(n_groups):
+                gains[i, :, :d] += cutting[item, g, i]
+            gains[i, :, d:] = -damping[item, i] * damping_factor[item]
+        cutting_step = np.zeros(k, dtype=np.bool_)
+        for i in range(k):
+            cutting_step[i] = np.any(gains[i] != 0.0) or np.any(gains[(i + 1) % k] != 0.0)
+        v = np.zeros((k, two_n, two_d))  # lhs_i = I - V_i C
+        r_mat = np.zeros((k, two_n, two_d))  # rhs_i = Phi0 + R_i C
+        s_mat = np.zeros((k, two_d, two_d))  # (I - C V_i)^-1
+        e = np.zeros((k, n_off, two_n, d))  # delayed terms of the right-hand side (before the solve)
+        e_solved_nonzero = np.zeros((k, n_off), dtype=np.bool_)
+        cv = np.zeros((two_d, two_d))
+        for i in range(k):
+            if not cutting_step[i]:
+                continue
+            j = (i + 1) % k
+            v[i] = matmul(w_mat[1], gains[i]) + matmul(w_mat[2], gains[j])
+            r_mat[i] = matmul(w_first, gains[i]) + matmul(w_mat[1], gains[j])
+            _outputs(phi, v[i], cv)
+            s_mat[i] = solve(np.eye(two_d) - cv, np.eye(two_d))
+            for jj in range(n_off):
+                g = groups[jj]
+                k_i = cutting[item, g, i]
+                k_j = cutting[item, g, j]
+                u_start = -(matmul(w_first, k_i) + matmul(w_mat[1], k_j))
+                u_end = -(matmul(w_mat[1], k_i) + matmul(w_mat[2], k_j))
+                e[i, jj] = w_start[jj] * u_start + w_end[jj] * u_end
+                e_solved_nonzero[i, jj] = np.any(e[i, jj] != 0.0)
+        # history slots that some step reads (as :func:`propagate`)
+        used = np.zeros(history + 1, dtype=np.bool_)
+        for i in range(k):
+            for jj in range(n_off):
+                if e_solved_nonzero[i, jj] and offsets[jj] > i:
+                    used[offsets[jj] - i] = True
+        slots = np.nonzero(used)[0]
+        size = two_n + d * slots.size
+        q = np.zeros((history + k, d, size))
+        for s in range(slots.size):
+            for c in range(d):
+                q[history - slots[s], c, two_n + d * s + c] = 1.0
+        y = np.zeros((two_n, size))
+        z = np.zeros((two_n, size))
+        for r in range(two_n):
+            y[r, r] = 1.0
+        cy = np.zeros((two_d, size))
+        for i in range(k):
+            here = history + i
+            _outputs(phi, y, cy)
+            q[here] = cy[:d]
+            # z = Phi0 y (2 x 2 blocks)
+            for r in range(n):
+                a, b, c_, dd = phi0[r, 0, 0], phi0[r, 0, 1], phi0[r, 1, 0], phi0[r, 1, 1]
+                for col in range(size):
+                    u, du = y[r, col], y[n + r, col]
+                    z[r, col] = a * u + b * du
+                    z[n + r, col] = c_ * u + dd * du
+            if cutting_step[i]:
+                z += matmul(r_mat[i], cy)
+                for jj in range(n_off):
+                    if e_solved_nonzero[i, jj]:
+                        z += matmul(e[i, jj], q[here - offsets[jj]])
+                # Woodbury: lhs^-1 z = z + V (I - C V)^-1 C z
+                _outputs(phi, z, cy)
+                z += matmul(v[i], matmul(s_mat[i], cy))
+            y, z = z, y
+        out[item, :two_n, :size] = y
+        for s in range(slots.size):
+            out[item, two_n + d * s: two_n + d * (s + 1), :size] = q[history + k - slots[s]]
+        sizes[item] = size
+
+
+def monodromies(model: PeriodicModel, h: np.ndarray, depths: np.ndarray, damping_factor: np.ndarray,
+                dense: bool = False):
+    """Reduced monodromy matrices for items of step ``h`` (s), depth (m) and process damping ``C / V``.
+
+    ``dense=True`` forms every step matrix densely (the reference kernel);
+    by default the modal structure is used (equal to round-off).
+    """
     offsets, groups, w_start, w_end = delay_table(model)
     history = int(offsets.max())
     cutting, damping = model.cutting_matrices(depths, "point")
     size = model.a0.shape[0] + history * model.phi.shape[0]
     out = np.zeros((h.size, size, size))
     sizes = np.zeros(h.size, dtype=np.int64)
-    _monodromies(model.a0, model.phi, np.ascontiguousarray(h, dtype=float), np.ascontiguousarray(cutting),
-                 np.ascontiguousarray(damping), np.ascontiguousarray(damping_factor, dtype=float), offsets, groups,
-                 w_start, w_end, history, out, sizes)
+    arguments = (np.ascontiguousarray(h, dtype=float), np.ascontiguousarray(cutting), np.ascontiguousarray(damping),
+                 np.ascontiguousarray(damping_factor, dtype=float), offsets, groups, w_start, w_end, history, out,
+                 sizes)
+    if dense:
+        _monodromies(model.a0, model.phi, *arguments)
+    else:
+        modes = model.modes
+        _structured_monodromies(np.ascontiguousarray(modes.omegas, dtype=float),
+                                np.ascontiguousarray(modes.zetas, dtype=float), model.phi, *arguments)
     return out, sizes

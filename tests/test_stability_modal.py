@@ -1,0 +1,83 @@
+"""Many-mode time-domain stability: the structured full-discretization kernel against the dense one, and convergence."""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import pytest
+
+from spindlekit import ModalModel
+from spindlekit.assemblies import maxmill
+from spindlekit.components import CuttingProcess, EndMill
+from spindlekit.stability import fdm, lobes
+from spindlekit.stability.analysis import _step_groups
+from spindlekit.stability.discretization import PeriodicModel, spectral_radii
+from spindlekit.stability.geometry import CuttingGeometry
+from spindlekit.stability.structure import ModalData, modal_data
+
+# five modes coupling x and y at the tool tip (shapes of an anisotropic, cross-coupled structure), 0.9-9 kHz
+MODES = ModalData(omegas=2 * np.pi * np.array([900.0, 1500.0, 2300.0, 4700.0, 9000.0]),
+                  zetas=np.array([0.02, 0.015, 0.03, 0.01, 0.02]),
+                  shapes=np.array([[0.060, 0.020], [-0.015, 0.050], [0.030, -0.030], [0.010, 0.006], [0.004, -0.007]]),
+                  directions=("x", "y"))
+
+
+def process(**options) -> CuttingProcess:
+    tool = options.pop("tool", EndMill(0.012, 3, helix_deg=30.0))
+    return CuttingProcess(tool, 7e8, 2.1e8, radial_immersion=0.5, milling="down", **options)
+
+
+@pytest.mark.parametrize("case", ["uniform", "process damping", "variable pitch", "slot"])
+def test_structured_fdm_monodromies_equal_the_dense_kernel(case):
+    p = {"uniform": process(), "process damping": process(process_damping=3e4),
+         "variable pitch": process(tool=EndMill(0.012, 3, helix_deg=30.0, pitch_deg=[110.0, 125.0, 125.0])),
+         "slot": process().replace(radial_immersion=1.0)}[case]
+    geometry = CuttingGeometry(p, ("x", "y"))
+    model = PeriodicModel(MODES, geometry, 30)
+    speeds = np.array([9000.0, 17000.0])
+    h = model.period(speeds) / model.steps
+    damping_factor = p.process_damping / geometry.cutting_speed(speeds)
+    depths = np.array([0.4e-3, 1.5e-3])
+    fast, sizes = fdm.monodromies(model, h, depths, damping_factor)
+    dense, dense_sizes = fdm.monodromies(model, h, depths, damping_factor, dense=True)
+    np.testing.assert_array_equal(sizes, dense_sizes)
+    # the dense kernel's one exponential of the whole 8n x 8n Van Loan matrix squares more often than the
+    # mode-by-mode 8 x 8 ones: the two differ by that exponential's error (a few 1e-10), not by the scheme
+    np.testing.assert_allclose(fast, dense, rtol=0, atol=1e-8 * np.abs(dense).max())
+    np.testing.assert_allclose(spectral_radii(fast, sizes), spectral_radii(dense, sizes), rtol=1e-8)
+
+
+def test_structured_fdm_lobes_equal_the_dense_kernel(monkeypatch):
+    structure = ModalModel.from_modes(x=[(1100.0, 0.02, 2e7), (2600.0, 0.03, 5e7)], y=[(1300.0, 0.02, 3e7)])
+    speeds = np.linspace(12000.0, 20000.0, 5)
+    fast = lobes(structure, process(), speeds, method="fdm", steps=40, depth_max=8e-3, tolerance=1e-6)
+    monkeypatch.setattr(fdm, "monodromies", functools.partial(fdm.monodromies, dense=True))
+    dense = lobes(structure, process(), speeds, method="fdm", steps=40, depth_max=8e-3, tolerance=1e-6)
+    np.testing.assert_allclose(fast.depth_limit, dense.depth_limit, rtol=1e-6)
+    np.testing.assert_allclose(fast.chatter_frequency, dense.chatter_frequency, rtol=1e-6)
+    assert list(fast.boundary) == list(dense.boundary)
+
+
+def test_many_mode_default_step_is_within_one_percent_of_the_converged_boundary():
+    """The reference spindle's 26 lowest tool-tip modes: the default step against four times as many steps.
+
+    The full discretization converges at second order in the step (checked:
+    the error falls about fourfold from the default step to twice as many
+    steps), so four times the default steps is within a few 0.01 % of the
+    limit and serves as the converged boundary.
+    """
+    structure = maxmill().fe().modal_model(n_modes=13)
+    speeds = np.array([16000.0, 29000.0])
+    steps = np.array([count for count, _ in _step_groups(modal_data(structure, ("x", "y"), "test"),
+                                                         CuttingGeometry(process(), ("x", "y")), speeds, None)])
+    assert list(steps) == [40, 72]  # the default step count at 29000 and 16000 rpm
+    default = lobes(structure, process(), speeds, method="fdm", tolerance=1e-5).depth_limit
+    double = np.array([lobes(structure, process(), [s], method="fdm", steps=2 * c, tolerance=1e-5).depth_limit[0]
+                       for s, c in zip(speeds, steps[::-1])])
+    converged = np.array([lobes(structure, process(), [s], method="fdm", steps=4 * c, tolerance=1e-5).depth_limit[0]
+                          for s, c in zip(speeds, steps[::-1])])
+    error_default = np.abs(default / converged - 1)
+    error_double = np.abs(double / converged - 1)
+    assert np.all(error_default < 0.01)
+    assert np.all(error_double < 0.4 * error_default)
