@@ -39,7 +39,7 @@ def test_structured_fdm_monodromies_equal_the_dense_kernel(case):
     h = model.period(speeds) / model.steps
     damping_factor = p.process_damping / geometry.cutting_speed(speeds)
     depths = np.array([0.4e-3, 1.5e-3])
-    fast, sizes = fdm.monodromies(model, h, depths, damping_factor)
+    fast, sizes = fdm.monodromies(model, h, depths, damping_factor, full_history=True)
     dense, dense_sizes = fdm.monodromies(model, h, depths, damping_factor, dense=True)
     np.testing.assert_array_equal(sizes, dense_sizes)
     # the dense kernel's one exponential of the whole 8n x 8n Van Loan matrix squares more often than the
@@ -48,15 +48,37 @@ def test_structured_fdm_monodromies_equal_the_dense_kernel(case):
     np.testing.assert_allclose(spectral_radii(fast, sizes), spectral_radii(dense, sizes), rtol=1e-8)
 
 
-def test_structured_fdm_lobes_equal_the_dense_kernel(monkeypatch):
+def test_structured_fdm_lobes_equal_the_dense_kernel_and_the_interpolated_history_the_full_one(monkeypatch):
     structure = ModalModel.from_modes(x=[(1100.0, 0.02, 2e7), (2600.0, 0.03, 5e7)], y=[(1300.0, 0.02, 3e7)])
     speeds = np.linspace(12000.0, 20000.0, 5)
-    fast = lobes(structure, process(), speeds, method="fdm", steps=40, depth_max=8e-3, tolerance=1e-6)
-    monkeypatch.setattr(fdm, "monodromies", functools.partial(fdm.monodromies, dense=True))
-    dense = lobes(structure, process(), speeds, method="fdm", steps=40, depth_max=8e-3, tolerance=1e-6)
-    np.testing.assert_allclose(fast.depth_limit, dense.depth_limit, rtol=1e-6)
-    np.testing.assert_allclose(fast.chatter_frequency, dense.chatter_frequency, rtol=1e-6)
-    assert list(fast.boundary) == list(dense.boundary)
+
+    def chart(**options):
+        monkeypatch.setattr(fdm, "monodromies", functools.partial(reference, **options))
+        return lobes(structure, process(), speeds, method="fdm", steps=60, depth_max=8e-3, tolerance=1e-6)
+
+    reference = fdm.monodromies
+    interpolated, full, dense = chart(), chart(full_history=True), chart(dense=True)
+    assert np.all(fdm.history_strides(PeriodicModel(modal_data(structure, ("x", "y"), "test"),
+                                                    CuttingGeometry(process(), ("x", "y")), 60),
+                                      60.0 / speeds / 3 / 60) >= 2)
+    np.testing.assert_allclose(full.depth_limit, dense.depth_limit, rtol=1e-6)
+    np.testing.assert_allclose(full.chatter_frequency, dense.chatter_frequency, rtol=1e-6)
+    assert list(full.boundary) == list(dense.boundary)
+    # the interpolated history reads each mode within 1e-3 of its amplitude: the boundary moves far less
+    np.testing.assert_allclose(interpolated.depth_limit, full.depth_limit, rtol=1e-3)
+    np.testing.assert_allclose(interpolated.chatter_frequency, full.chatter_frequency, rtol=1e-3)
+
+
+def test_history_interpolation_is_exact_for_quintics():
+    rng = np.random.default_rng(3)
+    coefficients = rng.normal(size=6)
+    stride, top = 4, 12
+    nodes = np.arange(top + 1) * stride
+    for slot in range(top * stride + 1):
+        first, weights = fdm._stencil(slot, stride, 5, top)
+        assert 0 <= first <= top - 5
+        read = weights @ np.polyval(coefficients, nodes[first:first + 6] / stride)
+        assert read == pytest.approx(np.polyval(coefficients, slot / stride), rel=1e-12, abs=1e-12)
 
 
 def test_many_mode_default_step_is_within_one_percent_of_the_converged_boundary():

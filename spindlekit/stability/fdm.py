@@ -41,6 +41,7 @@ import numpy as np
 
 from spindlekit.errors import ParameterError
 from spindlekit.stability.discretization import PeriodicModel, expm, matmul, propagate, solve
+from spindlekit.stability.structure import MODE_SHARE
 
 
 def delay_table(model: PeriodicModel) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -152,6 +153,36 @@ def _mode_integrals(omegas, zetas, step):
 
 
 @nb.njit(cache=True)
+def _stencil(slot, stride, degree, top):
+    """Lagrange weights that read the displacement ``slot`` steps back from the nodes every ``stride`` steps.
+
+    Returns the first node of the ``degree + 1`` nodes nearest the slot
+    (within ``0 .. top``) and their weights; a slot on a node reads it alone.
+    """
+    x = slot / stride
+    first = int(math.floor(x)) - (degree - 1) // 2
+    first = max(0, min(first, top - degree))
+    weights = np.ones(degree + 1)
+    for j in range(degree + 1):
+        for m in range(degree + 1):
+            if m != j:
+                weights[j] *= (x - (first + m)) / (j - m)
+    return first, weights
+
+
+@nb.njit(cache=True)
+def _mark_stencil(slot, stride, degree, top, node_used):
+    """Mark the nodes that reading ``slot`` needs; whether any was new."""
+    first, weights = _stencil(slot, stride, degree, top)
+    new = False
+    for m in range(degree + 1):
+        if weights[m] != 0.0 and not node_used[first + m]:
+            node_used[first + m] = True
+            new = True
+    return new
+
+
+@nb.njit(cache=True)
 def _outputs(phi, y, out):
     """``out = C y``: tool-tip displacements (first ``d`` rows) and velocities (last ``d``) of the columns ``y``."""
     d, n = phi.shape
@@ -169,8 +200,8 @@ def _outputs(phi, y, out):
 
 
 @nb.njit(cache=True)
-def _structured_monodromies(omegas, zetas, phi, h, cutting, damping, damping_factor, offsets, groups, w_start, w_end,
-                            history, out, sizes):
+def _structured_monodromies(omegas, zetas, phi, strides, degree, h, cutting, damping, damping_factor, offsets, groups,
+                            w_start, w_end, history, out, sizes):
     n_items = h.size
     k = cutting.shape[2]
     n_groups = cutting.shape[1]
@@ -179,6 +210,7 @@ def _structured_monodromies(omegas, zetas, phi, h, cutting, damping, damping_fac
     two_d = 2 * d
     n_off = offsets.size
     for item in range(n_items):
+        stride = strides[item]
         phi0, weights = _mode_integrals(omegas, zetas, h[item])
         # W[w] = (velocity column of the weight) Phi^T: how a tool-tip force reaches the modal states
         w_mat = np.zeros((3, two_n, d))
@@ -200,7 +232,7 @@ def _structured_monodromies(omegas, zetas, phi, h, cutting, damping, damping_fac
         r_mat = np.zeros((k, two_n, two_d))  # rhs_i = Phi0 + R_i C
         s_mat = np.zeros((k, two_d, two_d))  # (I - C V_i)^-1
         e = np.zeros((k, n_off, two_n, d))  # delayed terms of the right-hand side (before the solve)
-        e_solved_nonzero = np.zeros((k, n_off), dtype=np.bool_)
+        reads = np.zeros((k, n_off), dtype=np.bool_)
         cv = np.zeros((two_d, two_d))
         for i in range(k):
             if not cutting_step[i]:
@@ -217,26 +249,51 @@ def _structured_monodromies(omegas, zetas, phi, h, cutting, damping, damping_fac
                 u_start = -(matmul(w_first, k_i) + matmul(w_mat[1], k_j))
                 u_end = -(matmul(w_mat[1], k_i) + matmul(w_mat[2], k_j))
                 e[i, jj] = w_start[jj] * u_start + w_end[jj] * u_end
-                e_solved_nonzero[i, jj] = np.any(e[i, jj] != 0.0)
-        # history slots that some step reads (as :func:`propagate`)
+                reads[i, jj] = np.any(e[i, jj] != 0.0)
+        # history slots that some step reads (as :func:`propagate`), then the history nodes that carry them
         used = np.zeros(history + 1, dtype=np.bool_)
         for i in range(k):
             for jj in range(n_off):
-                if e_solved_nonzero[i, jj] and offsets[jj] > i:
+                if reads[i, jj] and offsets[jj] > i:
                     used[offsets[jj] - i] = True
-        slots = np.nonzero(used)[0]
-        size = two_n + d * slots.size
-        q = np.zeros((history + k, d, size))
-        for s in range(slots.size):
-            for c in range(d):
-                q[history - slots[s], c, two_n + d * s + c] = 1.0
+        top = (history + stride - 1) // stride + degree  # last history node (steps back: top * stride)
+        node_used = np.zeros(top + 1, dtype=np.bool_)
+        for slot in np.nonzero(used)[0]:
+            _mark_stencil(slot, stride, degree, top, node_used)
+        changed = True
+        while changed:  # a node more than a period back is read, at the period's end, from the older nodes
+            changed = False
+            for node in range(1, top + 1):
+                if node_used[node] and node * stride > k:
+                    changed |= _mark_stencil(node * stride - k, stride, degree, top, node_used)
+        nodes = np.nonzero(node_used[1:])[0] + 1  # node 0 is the present displacement, C y
+        column = np.full(top + 1, -1, dtype=np.int64)
+        for idx in range(nodes.size):
+            column[nodes[idx]] = two_n + d * idx
+        size = two_n + d * nodes.size
+        base = top * stride
+        q = np.zeros((base + k, d, size))  # q at step index i (negative: before the period) is q[base + i]
+        for slot in range(1, base + 1):
+            first, weights = _stencil(slot, stride, degree, top)
+            for m in range(degree + 1):
+                node = first + m
+                w = weights[m]
+                if w == 0.0:
+                    continue
+                if node == 0:
+                    for c in range(d):
+                        for r in range(n):
+                            q[base - slot, c, r] += w * phi[c, r]
+                elif column[node] >= 0:
+                    for c in range(d):
+                        q[base - slot, c, column[node] + c] += w
         y = np.zeros((two_n, size))
         z = np.zeros((two_n, size))
         for r in range(two_n):
             y[r, r] = 1.0
         cy = np.zeros((two_d, size))
         for i in range(k):
-            here = history + i
+            here = base + i
             _outputs(phi, y, cy)
             q[here] = cy[:d]
             # z = Phi0 y (2 x 2 blocks)
@@ -249,24 +306,67 @@ def _structured_monodromies(omegas, zetas, phi, h, cutting, damping, damping_fac
             if cutting_step[i]:
                 z += matmul(r_mat[i], cy)
                 for jj in range(n_off):
-                    if e_solved_nonzero[i, jj]:
+                    if reads[i, jj]:
                         z += matmul(e[i, jj], q[here - offsets[jj]])
                 # Woodbury: lhs^-1 z = z + V (I - C V)^-1 C z
                 _outputs(phi, z, cy)
                 z += matmul(v[i], matmul(s_mat[i], cy))
             y, z = z, y
         out[item, :two_n, :size] = y
-        for s in range(slots.size):
-            out[item, two_n + d * s: two_n + d * (s + 1), :size] = q[history + k - slots[s]]
+        for idx in range(nodes.size):
+            out[item, two_n + d * idx: two_n + d * (idx + 1), :size] = q[base + k - nodes[idx] * stride]
         sizes[item] = size
 
 
+#: Degree of the Lagrange interpolation that reads the displacement history between its nodes.
+HISTORY_DEGREE = 5
+#: Largest error of that interpolation, relative to the displacement amplitude of the most flexible mode.
+HISTORY_TOLERANCE = 1e-3
+
+
+def _interpolation_constant(degree: int) -> float:
+    """``max |prod_j (u - j)| / (degree + 1)!`` over the central interval of the centred stencil."""
+    u = np.linspace(0.0, 1.0, 2001)
+    nodes = np.arange(degree + 1) - (degree - 1) // 2
+    return float(np.max(np.abs(np.prod(u[:, None] - nodes[None, :], axis=1))) / math.factorial(degree + 1))
+
+
+_HISTORY_CONSTANT = _interpolation_constant(HISTORY_DEGREE)
+
+
+def history_strides(model: PeriodicModel, h: np.ndarray) -> np.ndarray:
+    """Steps between the nodes of the displacement history, per item of step ``h`` (s).
+
+    A mode of angular frequency ``w`` in the history, sampled every ``s h``
+    and read by the degree-5 Lagrange interpolation, is read within
+    ``c (w s h)^6`` of its amplitude (``c`` = 4.9e-3, the interpolation
+    constant). ``s`` is the largest stride that reads every mode that matters
+    at the tool tip (peak receptance at least
+    :data:`~spindlekit.stability.structure.MODE_SHARE` of the largest) within
+    :data:`HISTORY_TOLERANCE`, with that error weighted by the mode's share:
+    about 8 nodes per period of the dominant mode. The weaker, stiffer modes
+    respond almost statically to the chatter and enter the history by less
+    than their share. A stride of 1 is the full history of the literature's
+    scheme.
+    """
+    modes = model.modes
+    peak = np.max(modes.shapes**2, axis=1) / (2 * modes.zetas * modes.omegas**2)
+    share = peak / peak.max()
+    matter = share >= MODE_SHARE
+    # share c (w s h)^6 <= tol for every mode that matters  ->  s <= (tol / (share c))^(1/6) / (w h)
+    limit = np.min((HISTORY_TOLERANCE / (share[matter] * _HISTORY_CONSTANT)) ** (1 / 6) / modes.omegas[matter])
+    return np.maximum(1, np.floor(limit / np.asarray(h, dtype=float))).astype(np.int64)
+
+
 def monodromies(model: PeriodicModel, h: np.ndarray, depths: np.ndarray, damping_factor: np.ndarray,
-                dense: bool = False):
+                dense: bool = False, full_history: bool = False):
     """Reduced monodromy matrices for items of step ``h`` (s), depth (m) and process damping ``C / V``.
 
-    ``dense=True`` forms every step matrix densely (the reference kernel);
-    by default the modal structure is used (equal to round-off).
+    By default the modal structure is used and the displacement history is
+    kept at the nodes :func:`history_strides` chooses. ``full_history=True``
+    keeps it at every step (the literature's scheme, equal to the dense
+    kernel to round-off); ``dense=True`` forms every step matrix densely (the
+    reference kernel, full history).
     """
     offsets, groups, w_start, w_end = delay_table(model)
     history = int(offsets.max())
@@ -281,6 +381,8 @@ def monodromies(model: PeriodicModel, h: np.ndarray, depths: np.ndarray, damping
         _monodromies(model.a0, model.phi, *arguments)
     else:
         modes = model.modes
+        strides = np.ones(h.size, dtype=np.int64) if full_history else history_strides(model, h)
         _structured_monodromies(np.ascontiguousarray(modes.omegas, dtype=float),
-                                np.ascontiguousarray(modes.zetas, dtype=float), model.phi, *arguments)
+                                np.ascontiguousarray(modes.zetas, dtype=float), model.phi, strides, HISTORY_DEGREE,
+                                *arguments)
     return out, sizes
