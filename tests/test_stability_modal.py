@@ -82,7 +82,7 @@ def test_history_interpolation_is_exact_for_quintics():
 
 
 def test_many_mode_default_step_is_within_one_percent_of_the_converged_boundary():
-    """The reference spindle's 26 lowest tool-tip modes: the default step against four times as many steps.
+    """The reference spindle's 18 tool-tip modes below 20 kHz: the default step against four times as many steps.
 
     The full discretization converges at second order in the step (checked:
     the error falls about fourfold from the default step to twice as many
