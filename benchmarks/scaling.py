@@ -1,19 +1,22 @@
 """Time against model size for the operations users repeat: FRF, modes, lobes, a 1 s cut, the FMU.
 
-Run: ``PYTHONPATH=.:benchmarks python benchmarks/scaling.py`` (a few minutes
-on 2 cores). Prints reStructuredText tables (the ones in
-``docs/performance.rst``) and the machine they were measured on.
+Run: ``PYTHONPATH=.:benchmarks python benchmarks/scaling.py`` (10-20 minutes
+on the shared 2 cores). Prints reStructuredText tables and the machine they
+were measured on, and writes them to ``docs/tables/scaling.txt``, which
+``docs/performance.rst`` includes (``--no-write`` only prints).
 
 - **FE size** (the reference spindle meshed to about 50, 200, 1000 and 2000
-  elements): the tool-tip FRF at 4001 lines (banded solve), the 6 lowest
-  modes at 15000 rpm, and the build of the model.
+  elements): the build of the model at 15000 rpm, the tool-tip FRF at 4001
+  lines (the automatic method), the 6 lowest modes at 15000 rpm.
 - **Modes kept** (2, 8, 26 modes of the reference spindle's FE model at the
-  tool tip, x and y): stability lobes of a 3-flute 30 deg helix end mill at
-  half immersion over 50 and 200 speeds by each method; a 1 s cut at
+  tool tip, x and y, the lowest per plane whatever their frequency):
+  stability lobes of a 3-flute 30 deg helix end mill at half immersion over
+  50 and 200 speeds (6000-30000 rpm) by each method; a 1 s cut at
   12000 rpm (360 steps per revolution); the cutting FMU of the same modal
-  model in an fmpy master loop at 1 ms (real-time factor). The time-domain
-  lobes (``sd``, ``fdm``) cost the same at every speed, so with 200 speeds
-  they are measured on every tenth one and scaled (marked ``*``).
+  model in an fmpy master loop at 1 ms (real-time factor). Semi-discretization
+  (``sd``) costs the same at every speed and, with many modes, up to seconds
+  per speed, so it is measured on every fifth (50 speeds) or tenth
+  (200 speeds) speed and scaled (marked ``*``).
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ import logging
 import os
 import platform
 import shutil
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -40,6 +44,7 @@ MODES = (2, 8, 26)
 SPEED_COUNTS = (50, 200)
 METHODS = ("zoa", "tlusty", "sd", "fdm")
 FREQS = np.linspace(1.0, 5000.0, 4001)
+TABLE_FILE = Path(__file__).resolve().parent.parent / "docs" / "tables" / "scaling.txt"
 
 
 def machine() -> str:
@@ -78,8 +83,8 @@ def process(speed: float = 12000.0) -> CuttingProcess:
 
 def timed_lobes(structure, method: str, count: int) -> tuple[float, bool]:
     speeds = np.linspace(6000.0, 30000.0, count)
-    scaled = method in ("sd", "fdm") and count > 50
-    chosen = speeds[::10] if scaled else speeds
+    scaled = method == "sd"
+    chosen = speeds[::count // 10] if scaled else speeds
     lobes(structure, process(), chosen[:2], method=method)  # compile and warm up
     start = time.perf_counter()
     lobes(structure, process(), chosen, method=method)
@@ -118,7 +123,7 @@ def modes_kept(folder: Path) -> str:
     fe = maxmill().fe()
     rows = []
     for count in MODES:
-        structure = fe.modal_model(n_modes=count // 2)  # per plane: x and y
+        structure = fe.modal_model(n_modes=count // 2, fmax=1e6)  # per plane: x and y
         cells = [str(count)]
         for speeds in SPEED_COUNTS:
             for method in METHODS:
@@ -136,11 +141,17 @@ def modes_kept(folder: Path) -> str:
 
 
 def main() -> None:
-    print(f"machine: {machine()}\n")
-    print(fe_sizes())
-    print()
+    lines = [f"Machine: {machine()}.", ""]
+    print(lines[0], flush=True)
+    lines += [fe_sizes(), ""]
+    print(lines[-2], flush=True)
     with tempfile.TemporaryDirectory() as scratch:
-        print(modes_kept(Path(scratch)))
+        lines.append(modes_kept(Path(scratch)))
+    print(lines[-1])
+    if "--no-write" not in sys.argv:
+        TABLE_FILE.parent.mkdir(exist_ok=True)
+        TABLE_FILE.write_text("\n".join(lines) + "\n")
+        print(f"written to {TABLE_FILE}")
 
 
 if __name__ == "__main__":

@@ -33,7 +33,7 @@ import scipy.linalg as sla
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 
-from spindlekit import checks
+from spindlekit import checks, threads
 from spindlekit.conventions import DIRECTIONS, PARTNER, PLANE_OF, RPM, SIGN
 from spindlekit.errors import LimitError, NotFoundError, ParameterError, SingularModelError
 from spindlekit.fe.banded import BandedSweep
@@ -418,7 +418,10 @@ def _state_space(k: np.ndarray, b: np.ndarray, m: np.ndarray) -> tuple[np.ndarra
     a[:n, n:] = np.eye(n)
     a[n:, :n] = -m_inv_k
     a[n:, n:] = -m_inv_b
-    lam, vectors = np.linalg.eig(a)
+    # one BLAS thread: a second one gains little on this Hessenberg QR and, on a loaded machine, made a
+    # 720-state decomposition take minutes instead of about a second
+    with threads.blas(0.0):
+        lam, vectors = np.linalg.eig(a)
     # H(s) = [I 0] V (s - Lambda)^-1 V^-1 [0; M^-1]
     load = np.linalg.solve(vectors, np.vstack([np.zeros((n, n)), np.linalg.inv(m)]))
     return lam, vectors[:n], load
