@@ -34,7 +34,7 @@ def test_structured_fdm_monodromies_equal_the_dense_kernel(case):
          "variable pitch": process(tool=EndMill(0.012, 3, helix_deg=30.0, pitch_deg=[110.0, 125.0, 125.0])),
          "slot": process().replace(radial_immersion=1.0)}[case]
     geometry = CuttingGeometry(p, ("x", "y"))
-    model = PeriodicModel(MODES, geometry, 30)
+    model = PeriodicModel(MODES, geometry, 60)
     speeds = np.array([9000.0, 17000.0])
     h = model.period(speeds) / model.steps
     damping_factor = p.process_damping / geometry.cutting_speed(speeds)
@@ -46,6 +46,10 @@ def test_structured_fdm_monodromies_equal_the_dense_kernel(case):
     # mode-by-mode 8 x 8 ones: the two differ by that exponential's error (a few 1e-10), not by the scheme
     np.testing.assert_allclose(fast, dense, rtol=0, atol=1e-8 * np.abs(dense).max())
     np.testing.assert_allclose(spectral_radii(fast, sizes), spectral_radii(dense, sizes), rtol=1e-8)
+    # the history at interpolation nodes (strides of 2 to 4 here): fewer entries, nearly the same multipliers
+    interpolated, reduced = fdm.monodromies(model, h, depths, damping_factor)
+    assert np.all(fdm.history_strides(model, h) >= 2) and np.all(reduced < sizes)
+    np.testing.assert_allclose(spectral_radii(interpolated, reduced), spectral_radii(dense, sizes), rtol=1e-3)
 
 
 def test_structured_fdm_lobes_equal_the_dense_kernel_and_the_interpolated_history_the_full_one(monkeypatch):
