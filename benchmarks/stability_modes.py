@@ -14,6 +14,9 @@ immersion, down milling; 200 speeds from 6000 to 30000 rpm, default steps
   full-discretization kernel (work per step linear in the modes), the
   displacement history at interpolation nodes, the monodromy eigenvalues on
   one BLAS thread; the whole chart is timed.
+- **fewer modes**: the same with ``mode_tolerance=0.005``: the stiff modes
+  whose summed receptance below the chatter frequencies is at most 0.5 %
+  of the dominant mode's are dropped (8 of the 26 modes are kept).
 - **before**: the same search with the dense kernel, the full history and the
   BLAS threads as they were (``fdm`` and ``sd``); they cost up to a minute per
   speed, so they run on every 20th speed (every 40th with ``--quick``) and
@@ -41,10 +44,11 @@ from spindlekit.model.assembly import Assembly
 from spindlekit.stability import discretization, fdm, lobes
 from spindlekit.stability.analysis import _step_groups
 from spindlekit.stability.geometry import CuttingGeometry
-from spindlekit.stability.structure import modal_data
+from spindlekit.stability.structure import drop_stiff_modes, modal_data
 from scaling import machine
 
 SPEEDS = np.linspace(6000.0, 30000.0, 200)
+MODE_TOLERANCE = 0.005
 
 
 def four_bearing_spindle(element_length: float = 0.0093) -> Assembly:
@@ -122,13 +126,17 @@ def main() -> None:
     lobes(structure, process(), SPEEDS[-2:], method="fdm")  # compile outside the timing
     lobes(structure, process(), SPEEDS[-2:], method="sd")
     fast, t_fast = timed(lambda: lobes(structure, process(), SPEEDS, method="fdm"))
+    fewer, t_fewer = timed(lambda: lobes(structure, process(), SPEEDS, method="fdm", mode_tolerance=MODE_TOLERANCE))
+    kept = drop_stiff_modes(modal_data(structure, ("x", "y"), "benchmark"), MODE_TOLERANCE).n_modes
+    print(f"  fdm, fast (whole chart)          {t_fast:8.2f} s", flush=True)
+    print(f"  fdm, fast, mode_tolerance={MODE_TOLERANCE:g} ({kept} modes kept) {t_fewer:8.2f} s   "
+          f"vs all modes: max {np.max(np.abs(fewer.depth_limit / fast.depth_limit - 1)):.2%}", flush=True)
     sample = SPEEDS[5::every]  # a subset of the converged reference's speeds
     sd_now, t_sd = timed(lambda: lobes(structure, process(), sample, method="sd"))
     with before():
         old_fdm, t_old_fdm = timed(lambda: lobes(structure, process(), sample, method="fdm"))
         _, t_old_sd = timed(lambda: lobes(structure, process(), sample, method="sd"))
     scale = SPEEDS.size / sample.size
-    print(f"  fdm, fast (whole chart)          {t_fast:8.2f} s")
     print(f"  fdm, before (x{scale:.0f} of {sample.size} speeds) {t_old_fdm * scale:8.1f} s   ratio {t_old_fdm * scale / t_fast:6.1f}")
     print(f"  sd,  before (x{scale:.0f} of {sample.size} speeds) {t_old_sd * scale:8.1f} s   ratio {t_old_sd * scale / t_fast:6.1f}")
     print(f"  sd,  now    (x{scale:.0f} of {sample.size} speeds) {t_sd * scale:8.1f} s")
@@ -139,6 +147,9 @@ def main() -> None:
     error = np.abs(fast.depth_limit[5::10] / reference - 1)
     print(f"  converged reference (4x steps, {check.size} speeds, {t_ref:.0f} s): fast chart within "
           f"max {error.max():.2%}, median {np.median(error):.2%}")
+    error = np.abs(fewer.depth_limit[5::10] / reference - 1)
+    print(f"  mode_tolerance={MODE_TOLERANCE:g} chart against the converged reference: max {error.max():.2%}, "
+          f"median {np.median(error):.2%}")
     sd_error = np.abs(sd_now.depth_limit / reference[::every // 10] - 1)
     print(f"  sd (default step) vs the converged boundary at its {sample.size} speeds: max {sd_error.max():.2%}")
     print(f"  minimum depth {fast.minimum_depth * 1e3:.3f} mm at {fast.critical_speed:.0f} rpm")

@@ -10,11 +10,12 @@ import pytest
 from spindlekit import ModalModel
 from spindlekit.assemblies import maxmill
 from spindlekit.components import CuttingProcess, EndMill
+from spindlekit.errors import ParameterError
 from spindlekit.stability import fdm, lobes
 from spindlekit.stability.analysis import _step_groups
 from spindlekit.stability.discretization import PeriodicModel, spectral_radii
 from spindlekit.stability.geometry import CuttingGeometry
-from spindlekit.stability.structure import ModalData, modal_data
+from spindlekit.stability.structure import ModalData, drop_stiff_modes, modal_data
 
 # five modes coupling x and y at the tool tip (shapes of an anisotropic, cross-coupled structure), 0.9-9 kHz
 MODES = ModalData(omegas=2 * np.pi * np.array([900.0, 1500.0, 2300.0, 4700.0, 9000.0]),
@@ -107,3 +108,28 @@ def test_many_mode_default_step_is_within_one_percent_of_the_converged_boundary(
     error_double = np.abs(double / converged - 1)
     assert np.all(error_default < 0.01)
     assert np.all(error_double < 0.4 * error_default)
+
+
+def test_dropping_the_stiff_modes_moves_the_boundary_by_less_than_the_tolerance():
+    structure = maxmill().fe().modal_model(n_modes=13, fmax=1e6)  # the 26 lowest tool-tip modes, 1.2-50 kHz
+    data = modal_data(structure, ("x", "y"), "test")
+    kept = drop_stiff_modes(data, 0.01)
+    assert data.n_modes == 26 and 6 <= kept.n_modes < data.n_modes
+    dropped = np.setdiff1d(data.omegas, kept.omegas)
+    assert dropped.min() > kept.omegas.max()
+    # the bound against the dropped modes' own receptance, summed over their magnitudes, up to the chatter margin
+    w = np.linspace(1.0, 1.25 * kept.omegas.max(), 2000)
+    drop = np.isin(data.omegas, dropped)
+    receptance = np.sum(np.max(data.shapes[drop] ** 2, axis=1)[:, None]
+                        / np.abs(data.omegas[drop, None] ** 2 - w[None, :] ** 2
+                                 + 2j * data.zetas[drop, None] * data.omegas[drop, None] * w[None, :]), axis=0)
+    peak = np.max(np.max(data.shapes**2, axis=1) / (2 * data.zetas * data.omegas**2))
+    assert receptance.max() <= 0.01 * 0.5 * peak
+    speeds = np.array([9000.0, 14000.0, 26000.0])
+    full = lobes(structure, process(), speeds, method="fdm").depth_limit
+    fewer = lobes(structure, process(), speeds, method="fdm", mode_tolerance=0.01).depth_limit
+    assert np.all(np.abs(fewer / full - 1) < 0.01)
+    with pytest.raises(ParameterError, match="mode_tolerance"):
+        lobes(structure, process(), speeds, method="zoa", mode_tolerance=0.01)
+    with pytest.raises(ParameterError, match="mode_tolerance"):
+        lobes(structure, process(), speeds, method="fdm", mode_tolerance=0.0)

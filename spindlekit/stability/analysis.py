@@ -17,7 +17,7 @@ from spindlekit.stability.diagram import StabilityDiagram
 from spindlekit.stability.discretization import PeriodicModel, lobes_by_discretization
 from spindlekit.stability.geometry import CuttingGeometry
 from spindlekit.stability.coverage import Coverage, solve_covered
-from spindlekit.stability.structure import modal_data, structure_directions
+from spindlekit.stability.structure import drop_stiff_modes, modal_data, structure_directions
 from spindlekit.stability.tlusty import average_tooth_angle
 from spindlekit.stability.zoa import zero_order
 
@@ -52,6 +52,7 @@ def lobes(
     depth_steps: int = 24,
     tolerance: float = 1e-3,
     progress: ProgressArgument = None,
+    mode_tolerance: float | None = None,
 ) -> StabilityDiagram:
     """Stability lobe diagram: the limiting axial depth of cut over spindle speed.
 
@@ -101,6 +102,13 @@ def lobes(
         (:mod:`spindlekit.progress`): ``sd``/``fdm`` report every
         :data:`PROGRESS_SPEEDS` speeds, the frequency-domain methods (a
         fraction of a second) once at the end.
+    mode_tolerance
+        ``sd``/``fdm`` only: drop the stiffest modes while their summed
+        receptance below the chatter frequencies is at most this fraction of
+        the dominant mode's (:func:`~spindlekit.stability.structure.drop_stiff_modes`);
+        the boundary moves by about that fraction at most, and the work
+        falls with the modes (``0.005`` takes a 26-mode spindle to 8 modes,
+        within 0.13 %). By default every mode is kept.
 
     Returns
     -------
@@ -142,6 +150,9 @@ def lobes(
         raise ParameterError(f"{OWNER}: method 'tlusty' assumes a uniform pitch; use 'zoa', 'sd' or 'fdm' for "
                              f"{process.tool!r}")
     label = f"{getattr(structure, 'label', '') or type(structure).__name__}; {process.tool!r}, a/D={process.radial_immersion:g} {process.milling}"
+    if mode_tolerance is not None and method not in ("sd", "fdm"):
+        raise ParameterError(f"{OWNER}: 'mode_tolerance' applies to the time-domain methods 'sd' and 'fdm', not "
+                             f"'{method}' (which uses the whole receptance)")
 
     if method in ("zoa", "zoa3d", "tlusty"):
         directions = ("x", "y", "z") if method == "zoa3d" else ("x", "y")
@@ -164,6 +175,8 @@ def lobes(
     modes = modal_data(structure, directions, OWNER)
     if modes.n_modes == 0:
         raise ParameterError(f"{OWNER}: the structure has no mode in the cutting directions {directions}")
+    if mode_tolerance is not None:
+        modes = drop_stiff_modes(modes, checks.open_interval(OWNER, "mode_tolerance", mode_tolerance, 0.0, 1.0))
     geometry = CuttingGeometry(process, directions)
     raises = 0
     if depth_max is None:

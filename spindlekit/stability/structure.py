@@ -196,6 +196,41 @@ def significant_modes(data: ModalData) -> ModalData:
     return ModalData(data.omegas[keep], data.zetas[keep], data.shapes[keep], data.directions)
 
 
+#: Highest chatter frequency considered when the stiff modes are dropped, in units of the highest mode kept.
+CHATTER_MARGIN = 1.25
+
+
+def drop_stiff_modes(data: ModalData, tolerance: float) -> ModalData:
+    """The lowest modes that carry the tool-tip dynamics up to ``tolerance``, for the time-domain methods.
+
+    Modes are dropped from the top of the spectrum, never one whose peak
+    receptance is :data:`MODE_SHARE` of the largest or more, while the
+    dropped modes' summed receptance at any frequency up to
+    :data:`CHATTER_MARGIN` times the highest mode kept, at most
+    ``sum phi_r^2 / (w_r^2 - w_top^2)`` (the largest shape entry of each),
+    is at most ``tolerance`` times half the largest peak receptance (the
+    most negative real part of the dominant mode's receptance, which sets
+    the lowest limiting depth). The limiting depth goes as the inverse of
+    that real part near the chatter frequency, so the boundary moves by
+    about ``tolerance`` at most.
+    """
+    if data.n_modes <= 1:
+        return data
+    order = np.argsort(data.omegas, kind="stable")
+    w = data.omegas[order]
+    flexibility = np.max(data.shapes[order] ** 2, axis=1)
+    peak = flexibility / (2 * data.zetas[order] * w**2)
+    scale = 0.5 * peak.max()
+    first = int(np.nonzero(peak >= MODE_SHARE * peak.max())[0].max()) + 1  # keep every mode that matters
+    for count in range(first, w.size):
+        top = CHATTER_MARGIN * w[:count].max()
+        dropped = slice(count, None)
+        if np.all(w[dropped] > top) and np.sum(flexibility[dropped] / (w[dropped] ** 2 - top**2)) <= tolerance * scale:
+            keep = np.sort(order[:count])
+            return ModalData(data.omegas[keep], data.zetas[keep], data.shapes[keep], data.directions)
+    return data
+
+
 def select_modes(model: ModalModel, directions: tuple[str, ...]) -> ModalData:
     """The modes of ``model`` that act in ``directions``, their shapes in those directions."""
     shapes = np.zeros((model.n_modes, len(directions)))
