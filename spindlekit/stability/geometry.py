@@ -136,7 +136,10 @@ class ArcIntegrals:
         The flute sweeps ``[phi - lag, phi]`` with ``lag = depth tan(helix) / R``;
         for a straight flute (zero lag) this is ``depth g(phi) A(phi)``.
         """
-        phi, depth, lag = np.broadcast_arrays(np.asarray(phi, float), np.asarray(depth, float), np.asarray(lag, float))
+        phi, depth, lag = np.asarray(phi, float), np.asarray(depth, float), np.asarray(lag, float)
+        if np.all(lag > STRAIGHT_LAG):  # all helical: the tip term once per angle, not per depth
+            return (depth / lag)[..., None, None] * (self.cumulative(phi) - self.cumulative(phi - lag))
+        phi, depth, lag = np.broadcast_arrays(phi, depth, lag)
         straight = lag <= STRAIGHT_LAG
         safe = np.where(straight, 1.0, lag)
         helical = (depth / safe)[..., None, None] * (self.cumulative(phi) - self.cumulative(phi - lag))
@@ -145,7 +148,12 @@ class ArcIntegrals:
 
     def average(self, start: np.ndarray, stop: np.ndarray, depth: np.ndarray, lag: np.ndarray) -> np.ndarray:
         """Mean of :meth:`point` while the tooth tip turns from ``start`` to ``stop``."""
-        start, stop, depth, lag = np.broadcast_arrays(*(np.asarray(a, float) for a in (start, stop, depth, lag)))
+        start, stop, depth, lag = (np.asarray(a, float) for a in (start, stop, depth, lag))
+        if np.all(lag > STRAIGHT_LAG):  # all helical: the tip terms once per angle, not per depth
+            j = self.double_cumulative
+            width = (stop - start)[..., None, None]
+            return (depth / lag)[..., None, None] * (j(stop) - j(start) - j(stop - lag) + j(start - lag)) / width
+        start, stop, depth, lag = np.broadcast_arrays(start, stop, depth, lag)
         width = (stop - start)[..., None, None]
         straight = lag <= STRAIGHT_LAG
         safe = np.where(straight, 1.0, lag)
