@@ -108,7 +108,7 @@ def lobes(
         the dominant mode's (:func:`~spindlekit.stability.structure.drop_stiff_modes`);
         the boundary moves by about that fraction at most, and the work
         falls with the modes (``0.005`` takes a 26-mode spindle to 8 modes,
-        within 0.13 %). By default every mode is kept.
+        within 0.24 % over a 200-speed chart). By default every mode is kept.
 
     Returns
     -------
