@@ -58,14 +58,15 @@ def test_structured_fdm_lobes_equal_the_dense_kernel_and_the_interpolated_histor
     speeds = np.linspace(12000.0, 20000.0, 5)
 
     def chart(**options):
-        monkeypatch.setattr(fdm, "monodromies", functools.partial(reference, **options))
-        return lobes(structure, process(), speeds, method="fdm", steps=60, depth_max=8e-3, tolerance=1e-6)
+        def kernel(*args, **keywords):
+            return reference(*args, **{**keywords, **options})
+
+        monkeypatch.setattr(fdm, "monodromies", kernel)
+        return lobes(structure, process(), speeds, method="fdm", depth_max=8e-3, tolerance=1e-6)
 
     reference = fdm.monodromies
+    # default steps: the history at interpolation nodes; forced to every step, and the dense kernel
     interpolated, full, dense = chart(), chart(full_history=True), chart(dense=True)
-    assert np.all(fdm.history_strides(PeriodicModel(modal_data(structure, ("x", "y"), "test"),
-                                                    CuttingGeometry(process(), ("x", "y")), 60),
-                                      60.0 / speeds / 3 / 60) >= 2)
     np.testing.assert_allclose(full.depth_limit, dense.depth_limit, rtol=1e-6)
     np.testing.assert_allclose(full.chatter_frequency, dense.chatter_frequency, rtol=1e-6)
     assert list(full.boundary) == list(dense.boundary)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import logging
 from typing import Sequence
 
@@ -86,7 +87,9 @@ def lobes(
         Time steps per tooth period of ``sd``/``fdm`` (m of the literature).
         By default it is chosen per speed: at least 40, and enough for 25
         steps per period of the dominant mode (about 1 % on the boundary), so
-        low speeds get more steps.
+        low speeds get more steps; ``fdm`` then keeps the displacement
+        history at interpolation nodes (:func:`~spindlekit.stability.fdm.history_strides`).
+        A given ``steps`` keeps every history step (the literature's scheme).
     depth_max
         Highest depth searched by ``sd``/``fdm``, m. By default ten times the
         zero-order minimum, raised fourfold (up to three times) at the speeds
@@ -183,7 +186,9 @@ def lobes(
         depth_max = DEPTH_MAX_FACTOR * _zero_order_minimum(structure, process, directions, speeds)
         raises = DEPTH_MAX_RAISES
     depth_max = checks.positive(OWNER, "depth_max", depth_max)
-    builder = sd.monodromies if method == "sd" else fdm.monodromies
+    # a given step is the literature's scheme exactly (every history step: convergence studies); the default
+    # step reads the history at interpolation nodes, within a small fraction of the step's own error
+    builder = sd.monodromies if method == "sd" else functools.partial(fdm.monodromies, full_history=steps is not None)
     depth = np.full(speeds.size, np.inf)
     freq = np.full(speeds.size, np.nan)
     kinds = np.full(speeds.size, "none", dtype=object)
