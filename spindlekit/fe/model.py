@@ -56,6 +56,9 @@ DENSE_LIMIT = 3000
 DENSE_EIGEN_LIMIT = 1000
 #: Subsystems larger than this (DOFs) take their lowest modes from the sparse eigensolver when a number is asked.
 SPARSE_MODES_SIZE = 400
+#: ... and supported ones (stiffness clearly positive definite) from this size: shift-invert about 0 needs no
+#: rigid-body cluster there, and beats the dense decomposition of all the modes long before SPARSE_MODES_SIZE.
+SPARSE_SUPPORTED_SIZE = 100
 #: Extra eigenvalues asked of the sparse eigensolver per system (it returns both halves of the spectrum).
 SPARSE_MODES_MARGIN = 8
 #: The automatic FRF method projects (rational Krylov) systems larger than this (DOFs) over at least PROJECTED_LINES.
@@ -382,6 +385,12 @@ class _Subsystem:
         raise ParameterError(f"unknown FRF method {method!r}; use 'auto', 'banded', 'projected', 'modal' or 'direct'")
 
     @cached_property
+    def _supported(self) -> bool:
+        """Whether the system's (symmetric part of the) real stiffness is clearly positive definite."""
+        k = self.sparse[0].real
+        return _clearly_positive_definite(0.5 * (k + k.T))
+
+    @cached_property
     def _state_space_modes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         if self.size > DENSE_EIGEN_LIMIT:
             raise LimitError(f"FE model '{self.owner}': all modes of its {self.size}-DOF system would need the dense "
@@ -400,8 +409,9 @@ class _Subsystem:
 
     def eigen(self, count: int | None = None, method: str = "auto") -> tuple[np.ndarray, np.ndarray]:
         """Eigenvalues and displacement eigenvectors: all 2n of them (dense), or about ``count`` nearest 0."""
-        if method == "sparse" or (method == "auto" and count is not None and self.size > SPARSE_MODES_SIZE
-                                  and 2 * count + SPARSE_MODES_MARGIN < self.size):
+        if method == "sparse" or (method == "auto" and count is not None and 2 * count + SPARSE_MODES_MARGIN < self.size
+                                  and (self.size > SPARSE_MODES_SIZE
+                                       or (self.size > SPARSE_SUPPORTED_SIZE and self._supported))):
             return self.lowest(2 * (count or 1) + SPARSE_MODES_MARGIN)
         if method not in ("auto", "dense", "sparse"):
             raise ParameterError(f"FE model '{self.owner}': method must be 'auto', 'dense' or 'sparse', "
