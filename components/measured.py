@@ -95,6 +95,7 @@ class MeasuredReceptance(Component):
 
     kind = "MeasuredReceptance"
     symbol = "measured"
+    measured = True
 
     def __init__(self, name: str, h: FRF, l: FRF, n: FRF, p: FRF, *, y: Mapping[str, FRF] | None = None):
         super().__init__(name)

@@ -50,6 +50,10 @@ def test_no_model_builder_dispatches_on_a_component_class_or_kind():
                         offences.append(f"{path.relative_to(ROOT)}:{node.lineno} isinstance(..., {sorted(hit)})")
                 if isinstance(node, ast.Compare) and isinstance(node.left, ast.Attribute) and node.left.attr == "kind":
                     offences.append(f"{path.relative_to(ROOT)}:{node.lineno} compares .kind")
+                if isinstance(node, ast.Compare) and any(  # type(c).hook is Component.hook: an override test
+                        isinstance(side, ast.Attribute) and getattr(side.value, "id", None) == "Component"
+                        for side in [node.left, *node.comparators]):
+                    offences.append(f"{path.relative_to(ROOT)}:{node.lineno} compares a class's hook with Component's")
     assert not offences, "\n".join(offences)
 
 

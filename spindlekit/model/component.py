@@ -19,7 +19,7 @@ constraint                  :meth:`constraints`                           ``Clam
 joint of a connection       :attr:`fit_length`, :meth:`joint_impedance`   ``JointSpring``
 mass (RCSA check)           :attr:`carries_mass`                          beams, disks, absorbers
 closed-form receptance      :meth:`closed_form`                           ``BeamSegment``, ``Shaft``
-own (measured) receptance   :meth:`own_receptance`                        ``MeasuredReceptance``
+own (measured) receptance   :attr:`measured`, :meth:`own_receptance`      ``MeasuredReceptance``
 reduction masters           :meth:`reduction_masters`                     ``Bearing``
 nonlinear time-domain force :meth:`nonlinear_forces`                      Hertzian ``Bearing``
 feedback                    :meth:`feedback_channels`                     ``Actuator``
@@ -186,13 +186,17 @@ class Component:
         """
         return None
 
+    #: Whether the component brings its own receptances (:meth:`own_receptance`) rather than a model.
+    measured = False
+
     def own_receptance(self, freqs: "np.ndarray") -> "tuple[np.ndarray, np.ndarray] | None":
         """Receptances known without a model (measured), at the component's single port.
 
         ``(x, y)``: the ``(n, 2, 2)`` receptances ``[[h, l], [n, p]]`` of the
-        two bending planes on the lines ``freqs`` (Hz); ``None`` when the
-        component is modelled instead. Connections to such a component are
-        always cut in receptance coupling.
+        two bending planes on the lines ``freqs`` (Hz), for a component whose
+        :attr:`measured` is true; ``None`` when the component is modelled
+        instead. Connections to such a component are always cut in receptance
+        coupling.
         """
         return None
 

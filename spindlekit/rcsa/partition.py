@@ -46,7 +46,7 @@ def _is_beam(component: Component) -> bool:
 
 def is_measured(component: Component) -> bool:
     """Whether a component brings its own receptances (a measurement) rather than a model."""
-    return type(component).own_receptance is not Component.own_receptance
+    return component.measured
 
 
 def _length_key(component: Component) -> int:
