@@ -68,6 +68,20 @@ def test_large_models_stay_sparse_and_say_so_when_asked_for_dense():
                                                              .static_stiffness("tool.b"), rel=1e-5)
 
 
+def test_a_large_models_campbell_diagram_is_its_modes_speed_by_speed():
+    # 3584 DOFs: the dense decomposition would be refused as hours of work; the warm-started sparse one is not
+    fe = cross_coupled(maxmill(element_length=0.0004)).fe()
+    speeds = np.array([0.0, 12000.0, 24000.0])
+    campbell = fe.campbell(speeds, n_modes=6)
+    for k, speed in enumerate(speeds):
+        cold = fe.at_speed(speed).modes(6)  # a fresh model: no warm start
+        np.testing.assert_allclose(campbell.frequencies[k], cold.natural_frequencies, rtol=1e-9)
+        np.testing.assert_allclose(campbell.damping_ratios[k], cold.damping_ratios, rtol=1e-6, atol=1e-12)
+        assert campbell.whirl[k] == cold.whirl
+    # gyroscopic splitting: the forward and backward modes part as the speed rises
+    assert np.ptp(campbell.frequencies[-1, :2]) > np.ptp(campbell.frequencies[0, :2])
+
+
 def test_modes_checks_its_arguments():
     fe = maxmill().fe()
     with pytest.raises(ParameterError, match="method"):

@@ -407,11 +407,24 @@ class _Subsystem:
         """
         return self._state_space_modes
 
+    def takes_sparse(self, count: int | None, method: str = "auto") -> bool:
+        """Whether :meth:`eigen` finds ``count`` modes by the sparse eigensolver (else the dense decomposition)."""
+        return method == "sparse" or (method == "auto" and count is not None
+                                      and 2 * count + SPARSE_MODES_MARGIN < self.size
+                                      and (self.size > SPARSE_MODES_SIZE
+                                           or (self.size > SPARSE_SUPPORTED_SIZE and self._supported)))
+
+    def eigen_work(self, count: int | None) -> float:
+        """Floating-point operations :meth:`eigen` plans for ``count`` modes: the Arnoldi iteration's banded
+        solves and orthogonalisation (linear in the size) or the dense decomposition (cubic)."""
+        if self.takes_sparse(count):
+            basis = 2 * (2 * (count or 1) + SPARSE_MODES_MARGIN) + 20
+            return 50.0 * basis * self.size * (basis + 30.0)
+        return (2.0 * self.size) ** 3
+
     def eigen(self, count: int | None = None, method: str = "auto") -> tuple[np.ndarray, np.ndarray]:
         """Eigenvalues and displacement eigenvectors: all 2n of them (dense), or about ``count`` nearest 0."""
-        if method == "sparse" or (method == "auto" and count is not None and 2 * count + SPARSE_MODES_MARGIN < self.size
-                                  and (self.size > SPARSE_MODES_SIZE
-                                       or (self.size > SPARSE_SUPPORTED_SIZE and self._supported))):
+        if self.takes_sparse(count, method):
             return self.lowest(2 * (count or 1) + SPARSE_MODES_MARGIN)
         if method not in ("auto", "dense", "sparse"):
             raise ParameterError(f"FE model '{self.owner}': method must be 'auto', 'dense' or 'sparse', "
@@ -1121,7 +1134,9 @@ class FEModel:
         owner = f"FE model '{self.name}'.campbell"
         speeds = checks.finite_array(owner, "speeds_rpm", speeds_rpm, ndim=1, min_size=1)
         n_modes = checks.integer_in(owner, "n_modes", n_modes, 1, self.n_dofs, "the model's DOFs")
-        checks.work(owner, f"{speeds.size} eigen-analyses of {self.n_dofs} DOFs", speeds.size * (2.0 * self.n_dofs) ** 3,
+        # the dense decomposition is cubic in the size, the sparse eigensolver (large models) linear
+        per_speed = sum(system.eigen_work(n_modes) for system in self._systems.values())
+        checks.work(owner, f"{speeds.size} eigen-analyses of {self.n_dofs} DOFs", speeds.size * per_speed,
                     "give fewer speeds")
         freqs = np.empty((speeds.size, n_modes))
         zeta = np.empty((speeds.size, n_modes))
