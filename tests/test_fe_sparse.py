@@ -82,6 +82,30 @@ def test_a_large_models_campbell_diagram_is_its_modes_speed_by_speed():
     assert np.ptp(campbell.frequencies[-1, :2]) > np.ptp(campbell.frequencies[0, :2])
 
 
+@pytest.mark.parametrize("tilt", [1e5, 0.0])
+def test_the_sparse_support_check_of_a_fine_mesh_agrees_with_its_eigenvalues(tilt):
+    import scipy.linalg as sla
+
+    import spindlekit as sk
+    from spindlekit.components import BeamSegment
+    from spindlekit.errors import SingularModelError
+
+    # one bearing: held by its tilt stiffness, or free to pivot (a rigid-body mode); 150 elements, 600 DOFs
+    asm = sk.Assembly("pivot")
+    shaft = asm.add(BeamSegment("shaft", 0.3, 0.05))
+    asm.connect(asm.add(Bearing("only", 1e8, tilt_stiffness=tilt)).shaft, shaft.a)
+    k, m = (a.toarray() for a in (lambda f: (f["K"], f["M"]))(asm.fe(require_support=False, element_length=0.002).matrices(sparse=True)))
+    assert k.shape[0] > fe_model.SPARSE_MODES_SIZE  # the sparse factor's size, not the dense Cholesky's
+    lowest = sla.eigh(k, m, eigvals_only=True)[0]
+    supported = fe_model._clearly_positive_definite(k)
+    assert supported == (lowest > 1.0)
+    if supported:
+        assert asm.fe(element_length=0.002).natural_frequencies(1)[0] > 10.0
+    else:
+        with pytest.raises(SingularModelError, match="can move freely.*shaft"):
+            asm.fe(element_length=0.002)
+
+
 def test_modes_checks_its_arguments():
     fe = maxmill().fe()
     with pytest.raises(ParameterError, match="method"):

@@ -470,7 +470,7 @@ def _clearly_positive_definite(k) -> bool:
         return False
     scale = sps.diags(1.0 / np.sqrt(d))
     scaled = scale @ k @ scale
-    if k.shape[0] <= DENSE_LIMIT:
+    if k.shape[0] <= SPARSE_MODES_SIZE:  # small: dense is as fast; large: the sparse factor keeps memory linear
         try:
             factor = np.linalg.cholesky(scaled.toarray())
         except np.linalg.LinAlgError:
