@@ -33,7 +33,7 @@ import numpy as np
 from spindlekit.errors import NotFoundError, ParameterError
 from spindlekit.timedomain import simulation as simulate
 from spindlekit.timedomain.kernel import step_milling
-from spindlekit.timedomain.state_basis import discretised_update
+from spindlekit.timedomain.state_basis import discretised_update, structure_arguments
 
 if TYPE_CHECKING:  # pragma: no cover
     from spindlekit.components import CuttingProcess
@@ -207,8 +207,7 @@ class NativeRun:
         u, v, force = np.zeros((steps, n_points)), np.zeros((steps, 3)), np.zeros((steps, 3))
         chip = np.zeros((steps, self.process.tool.teeth))
         done = step_milling(
-            steps, a["phi"], a["gamma"], a["phi_half"], a["gamma_half"], a["pd"], a["pv"], a["row_lo"], a["row_hi"],
-            self.state,
+            steps, *structure_arguments(a), self.state,
             g.tooth_bin, g.slice_lag, g.runout, g.cut_mask, g.sin_phi, g.cos_phi, a["sin_kappa"], a["cos_kappa"],
             self.slice_width, self.ramp_steps, a["coefficients"], a["force_exponent"], a["process_damping"],
             self.feed_per_step, self.surface, a["bearing_point"], a["bearing_balls"], a["bearing_cos_alpha"],

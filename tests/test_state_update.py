@@ -64,14 +64,15 @@ def test_the_basis_block_diagonalises_the_exact_update(structures, name, form):
     np.testing.assert_allclose(basis.transform @ gamma_z, gamma, rtol=0, atol=1e-10 * np.abs(gamma).max())
 
 
-@pytest.mark.parametrize("name", ["modal", "gyroscopic", "circulatory"])
-def test_block_update_reproduces_the_dense_kernel(structures, name):
+@pytest.mark.parametrize("name, band", [("modal", 1), ("gyroscopic", 1), ("circulatory", 1), ("at rest", 3)])
+def test_block_update_reproduces_the_dense_kernel(structures, name, band):
     # the reference is the dense update run as plain Python: the present kernel's arithmetic, no reassociation
     linear = structures[name]
     options = dict(revolutions=2, steps_per_revolution=360, slices=1, entry_revolutions=0, axial_depth=1.5e-3)
     fast = simulate.prepare(linear, SLOT, **options)
     reference = simulate.prepare(linear, SLOT, state_update="dense", **options)
-    assert fast.arrays["row_hi"][0] - fast.arrays["row_lo"][0] < fast.arrays["phi"].shape[0]
+    # 2 x 2 blocks are three diagonals; the 4 x 4 clusters of the rotor at rest seven
+    assert fast.arrays["band"] == band and reference.arrays["band"] == -1
     steps = 500
     a = fast.run(steps)
     b = reference.run(steps, kernel=step_milling.py_func)

@@ -8,11 +8,20 @@ baseline of ``benchmarks/simulate.py``).
 The state ``x_n`` of the linear structure is kept in the basis of
 :mod:`spindlekit.timedomain.state_basis` (``[q, q'] = T x``; the identity
 for the dense update), in which the update matrices ``Phi`` and
-``Phi_half`` are block diagonal: row ``s`` has its entries in columns
-``row_lo[s] .. row_hi[s] - 1`` only, so that a step costs O(states x points)
-instead of O(states^2). With the range ``0 .. n_states`` on every row the
-loops are those of the dense update, operation for operation. The point
-rows ``pd``, ``pv`` and the input matrices ``Gamma`` are in the same basis.
+``Phi_half`` are block diagonal, so that a step costs O(states x points)
+instead of O(states^2). The point rows ``pd``, ``pv`` and the input
+matrices ``Gamma`` are in the same basis. Two forms of the update:
+
+- ``band >= 0`` (the block form): ``Phi`` as its ``2 band + 1`` diagonals,
+  ``band_phi[k, s] = Phi[s, s + k - band]`` (``band = 1`` for 2 x 2 and
+  1 x 1 blocks), and ``Gamma`` transposed, ``gamma_t``; the point
+  displacements and velocities at the predicted mid-step state come from
+  rows precomputed for it, ``u = mid_d x_n + mid_fd f_{n-1}`` (``mid_d =
+  Pd Phi_half``, ``mid_fd = Pd Gamma_half``; likewise ``mid_v``,
+  ``mid_fv``), so the mid-step state itself is never formed. Every inner
+  loop runs over contiguous memory and vectorises.
+- ``band < 0`` (the dense reference): the loops of the dense update as they
+  were, operation for operation, with the mid-step state formed.
 
 Order of operations in step ``n`` (time ``t_n = n dt``, one step = one
 angular bin of ``2 pi / steps_per_revolution``), with the state ``x_n`` and
@@ -70,7 +79,7 @@ import numpy as np
 
 
 def _step_milling(
-    n_steps, phi, gamma_in, phi_half, gamma_half, pd, pv, row_lo, row_hi, state,
+    n_steps, phi, gamma_in, phi_half, gamma_half, pd, pv, band, band_phi, gamma_t, mid_d, mid_v, mid_fd, mid_fv, state,
     tooth_bin, slice_lag, runout, cut_mask, sin_phi, cos_phi,
     sin_kappa, cos_kappa, slice_width, ramp_steps, coefficients, force_exponent, process_damping, feed_per_step, surface,
     bearing_point, bearing_balls, bearing_cos_alpha, bearing_cb, bearing_delta0, bearing_klin,
@@ -109,9 +118,11 @@ def _step_milling(
         sensed[p] = True
     for c in range(control_point.shape[0]):
         sensed[control_point[c]] = True
-    dense = True  # one block: the loops of the dense update
-    for s in range(n_states):
-        dense = dense and row_lo[s] == 0 and row_hi[s] == n_states
+    banded = band >= 0
+    # a slice's angular lag in bins, reduced once: the step's bin is then one division per tooth
+    lag_bins = np.empty(slices, dtype=np.int64)
+    for k in range(slices):
+        lag_bins[k] = slice_lag[k] % bins
     for i in range(n_steps):
         n = first_step + i
         # the state at t_n is recorded; the forces act at the predicted mid-step state
@@ -128,30 +139,45 @@ def _step_milling(
             for s in range(n_states):
                 su += pd[p, s] * state[s]
             out_u[i, p] = su
-        for s in range(n_states):
-            acc = 0.0
-            if dense:
+        if banded:
+            for p in range(n_points):
+                su = 0.0
+                sv = 0.0
+                for s in range(n_states):
+                    su += mid_d[p, s] * state[s]
+                for q in range(n_points):
+                    su += mid_fd[p, q] * f_previous[q]
+                if sensed[p]:
+                    for s in range(n_states):
+                        sv += mid_v[p, s] * state[s]
+                    for q in range(n_points):
+                        sv += mid_fv[p, q] * f_previous[q]
+                u[p] = su
+                v[p] = sv
+                f[p] = 0.0
+                if not (math.isfinite(su) and math.isfinite(sv)):
+                    return i
+        else:
+            for s in range(n_states):
+                acc = 0.0
                 for r in range(n_states):
                     acc += phi_half[s, r] * state[r]
-            else:
-                for r in range(row_lo[s], row_hi[s]):
-                    acc += phi_half[s, r] * state[r]
+                for p in range(n_points):
+                    acc += gamma_half[s, p] * f_previous[p]
+                middle[s] = acc
             for p in range(n_points):
-                acc += gamma_half[s, p] * f_previous[p]
-            middle[s] = acc
-        for p in range(n_points):
-            su = 0.0
-            sv = 0.0
-            for s in range(n_states):
-                su += pd[p, s] * middle[s]
-            if sensed[p]:
+                su = 0.0
+                sv = 0.0
                 for s in range(n_states):
-                    sv += pv[p, s] * middle[s]
-            u[p] = su
-            v[p] = sv
-            f[p] = 0.0
-            if not (math.isfinite(su) and math.isfinite(sv)):
-                return i
+                    su += pd[p, s] * middle[s]
+                if sensed[p]:
+                    for s in range(n_states):
+                        sv += pv[p, s] * middle[s]
+                u[p] = su
+                v[p] = sv
+                f[p] = 0.0
+                if not (math.isfinite(su) and math.isfinite(sv)):
+                    return i
 
         # cutting
         feed_travel = feed_offset + n * feed_per_step
@@ -160,8 +186,11 @@ def _step_milling(
         fy = 0.0
         fz = 0.0
         for j in range(teeth):
+            base = (n + tooth_bin[j]) % bins
             for k in range(slices):
-                b = (n + tooth_bin[j] - slice_lag[k]) % bins
+                b = base - lag_bins[k]
+                if b < 0:
+                    b += bins
                 if not cut_mask[b]:
                     continue
                 s_ = sin_phi[b]
@@ -232,17 +261,27 @@ def _step_milling(
             f[p] += held_force[p]
 
         # exact zero-order-hold update of the linear structure
-        for s in range(n_states):
-            acc = 0.0
-            if dense:
+        if banded:
+            for s in range(n_states):
+                new_state[s] = band_phi[band, s] * state[s]
+            for k in range(2 * band + 1):
+                shift = k - band
+                if shift != 0:
+                    for s in range(max(0, -shift), min(n_states, n_states - shift)):
+                        new_state[s] += band_phi[k, s] * state[s + shift]
+            for p in range(n_points):
+                fp = f[p]
+                if fp != 0.0:  # most points carry no force at most steps (a tooth out of the cut, z)
+                    for s in range(n_states):
+                        new_state[s] += gamma_t[p, s] * fp
+        else:
+            for s in range(n_states):
+                acc = 0.0
                 for r in range(n_states):
                     acc += phi[s, r] * state[r]
-            else:
-                for r in range(row_lo[s], row_hi[s]):
-                    acc += phi[s, r] * state[r]
-            for p in range(n_points):
-                acc += gamma_in[s, p] * f[p]
-            new_state[s] = acc
+                for p in range(n_points):
+                    acc += gamma_in[s, p] * f[p]
+                new_state[s] = acc
         for s in range(n_states):
             state[s] = new_state[s]
         for p in range(n_points):

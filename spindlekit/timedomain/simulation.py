@@ -79,7 +79,7 @@ from spindlekit import checks
 from spindlekit.errors import ParameterError
 from spindlekit.timedomain.chatter import MIN_PERIODS, ChatterAssessment, assess
 from spindlekit.timedomain.kernel import step_milling
-from spindlekit.timedomain.state_basis import discretised_update
+from spindlekit.timedomain.state_basis import discretised_update, structure_arguments
 from spindlekit.timedomain.structure import (
     DIRECTIONS, LinearStructure, _Bearing, _Channel, output_rows, time_structure, zero_order_hold,
 )
@@ -425,8 +425,7 @@ class MillingProblem:
         def advance(first: int, count: int) -> int:
             rows = slice(first, first + count)
             return kernel(
-                count, a["phi"], a["gamma"], a["phi_half"], a["gamma_half"], a["pd"], a["pv"], a["row_lo"],
-                a["row_hi"], state,
+                count, *structure_arguments(a), state,
                 self.grid.tooth_bin, self.grid.slice_lag, self.grid.runout, self.grid.cut_mask, self.grid.sin_phi,
                 self.grid.cos_phi, a["sin_kappa"], a["cos_kappa"], self.grid.slice_width, self.ramp_steps,
                 a["coefficients"], a["force_exponent"], a["process_damping"], self.grid.feed_per_step, out["surface"],

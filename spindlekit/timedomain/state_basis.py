@@ -26,9 +26,10 @@ spindle at rest). The point rows become ``P_d T`` and ``P_v T``.
   e.g. at a critical speed of a circulatory rotor) the dense update is
   kept: :func:`dense_basis`, the identity with one block.
 
-The kernel reads the blocks as a column range per row (``row_lo``,
-``row_hi``): the dense update is the range ``0 .. 2n`` on every row, the
-very loops of the dense kernel.
+The kernel reads the block form as diagonals (:func:`diagonals`): the
+blocks of at most ``b`` states fit in the ``2 b - 1`` diagonals around the
+main one, three for the usual 2 x 2 blocks. The dense update keeps the very
+loops of the dense kernel.
 """
 
 from __future__ import annotations
@@ -82,15 +83,6 @@ class StateBasis:
         for k in range(self.bounds.size - 1):
             block[self.bounds[k]:self.bounds[k + 1]] = k
         return block[:, None] == block[None, :]
-
-    def row_ranges(self) -> tuple[np.ndarray, np.ndarray]:
-        """First and one-past-last column of each row's block (the kernel's loop bounds)."""
-        lo = np.empty(self.size, dtype=np.int64)
-        hi = np.empty(self.size, dtype=np.int64)
-        for k in range(self.bounds.size - 1):
-            lo[self.bounds[k]:self.bounds[k + 1]] = self.bounds[k]
-            hi[self.bounds[k]:self.bounds[k + 1]] = self.bounds[k + 1]
-        return lo, hi
 
 
 def dense_basis(size: int) -> StateBasis:
@@ -219,7 +211,8 @@ def discretised_update(structure: LinearStructure, dt: float, update: str = "aut
     (else the dense update), ``"dense"`` the dense update. A ``basis``
     computed before for the same ``K`` and ``C`` is reused. The arrays are
     ``phi``, ``gamma``, ``phi_half``, ``gamma_half``, ``pd``, ``pv``,
-    ``row_lo``, ``row_hi`` and ``transform`` (``T``: the state is ``T x``).
+    ``transform`` (``T``: the state is ``T x``) and those of the block form
+    (:data:`UPDATE_ARGUMENTS`; ``band`` is -1 for the dense update).
     """
     if update not in UPDATES:
         raise ParameterError(f"simulate: parameter 'state_update' must be one of {UPDATES}, got {update!r}")
@@ -235,10 +228,35 @@ def discretised_update(structure: LinearStructure, dt: float, update: str = "aut
     if full is None or half is None:
         basis = dense_basis(size)
         full, half = (phi, gamma), (phi_half, gamma_half)
-    lo, hi = basis.row_ranges()
+    pd, pv = np.ascontiguousarray(pd @ basis.transform), np.ascontiguousarray(pv @ basis.transform)
+    widest = int(np.max(np.diff(basis.bounds), initial=1))
+    band = widest - 1 if basis.form != "dense" and 2 * widest - 1 < size else -1
     arrays = {
-        "phi": full[0], "gamma": full[1], "phi_half": half[0], "gamma_half": half[1],
-        "pd": np.ascontiguousarray(pd @ basis.transform), "pv": np.ascontiguousarray(pv @ basis.transform),
-        "row_lo": lo, "row_hi": hi, "transform": basis.transform,
+        "phi": full[0], "gamma": full[1], "phi_half": half[0], "gamma_half": half[1], "pd": pd, "pv": pv,
+        "transform": basis.transform, "band": band,
+        "band_phi": diagonals(full[0], max(band, 0)), "gamma_t": np.ascontiguousarray(full[1].T),
+        "mid_d": np.ascontiguousarray(pd @ half[0]), "mid_v": np.ascontiguousarray(pv @ half[0]),
+        "mid_fd": np.ascontiguousarray(pd @ half[1]), "mid_fv": np.ascontiguousarray(pv @ half[1]),
     }
     return arrays, basis
+
+
+def diagonals(matrix: np.ndarray, band: int) -> np.ndarray:
+    """The ``2 band + 1`` diagonals of ``matrix`` around the main one: ``out[k, s] = matrix[s, s + k - band]``
+    (zero where that column is outside the matrix)."""
+    size = matrix.shape[0]
+    out = np.zeros((2 * band + 1, size))
+    for k in range(2 * band + 1):
+        shift = k - band
+        rows = np.arange(max(0, -shift), min(size, size - shift))
+        out[k, rows] = matrix[rows, rows + shift]
+    return out
+
+
+#: The kernel's structure arguments after ``phi, gamma, phi_half, gamma_half, pd, pv``, in its order.
+UPDATE_ARGUMENTS = ("band", "band_phi", "gamma_t", "mid_d", "mid_v", "mid_fd", "mid_fv")
+
+
+def structure_arguments(arrays: dict) -> tuple:
+    """The kernel's arguments for the linear structure, from :func:`discretised_update`'s arrays."""
+    return tuple(arrays[key] for key in ("phi", "gamma", "phi_half", "gamma_half", "pd", "pv", *UPDATE_ARGUMENTS))
