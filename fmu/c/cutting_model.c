@@ -49,7 +49,16 @@
 #define NS (2 * N_DOFS)
 #define NP N_POINTS
 #define NA (NS + NP)
+/* per state, the columns of the one pass a step makes over it: the points' mid-step displacements and
+ * velocities, then the tool tip x, y after the step (step_rows) */
+#define ROWS (2 * NP + 2)
+/* step_rows holds the states in pairs, the columns of the two interleaved: column j of state s at ROW_AT(s, j) */
+#define ROW_AT(s, j) (((s) & ~1) * ROWS + 2 * (j) + ((s) & 1))
 #define DIM(n) ((n) > 0 ? (n) : 1)
+#if defined(__SSE2__) || defined(_M_X64)
+#include <emmintrin.h>
+#define PAIRED_SSE2 1
+#endif
 #define TWO_PI (2.0 * M_PI)
 
 /* A communication point within this of an internal step boundary counts as on it: 1e-3 of a step or 1 ns,
@@ -102,9 +111,14 @@ struct Core {
     double basis[NS * NS], basis_inverse[NS * NS];
     double phi_z[NS * NS], phi_half_z[NS * NS];     /* row-major, zero outside the blocks */
     double gamma_z[NS * NP], gamma_half_z[NS * NP]; /* column-major (s fastest) */
-    double rows_d[NS * NP], rows_v[NS * NP];        /* point rows in the basis, transposed: [s * NP + p] */
-    /* the point rows of the predicted mid-step state, u_m = mid_d z + mid_force_d f_prev (likewise v) */
-    double mid_d[NS * NP], mid_v[NS * NP], mid_force_d[NP * NP], mid_force_v[NP * NP];
+    /* the blocks as bands: the coefficient of z[s + k] in row s (|k| <= band) at [(k + band) * NS + s] */
+    int band;
+    double band_phi[(2 * NS - 1) * NS], band_phi_half[(2 * NS - 1) * NS];
+    double rows_d[NS * NP], rows_v[NS * NP]; /* point rows in the basis, transposed: [s * NP + p] */
+    /* the rows of a step (step_rows): [s * ROWS + j] the mid-step u (j < NP), v (j < 2 NP) and the tool tip after
+     * the step (j = 2 NP, 2 NP + 1) per unit z[s]; per unit previous force q the mid-step u, v at [q * 2 NP + j];
+     * per unit force q of the step the tool tip after it at [q * 2 + j] */
+    double step_rows[NS * ROWS], mid_force_rows[NP * 2 * NP], tip_force_rows[NP * 2];
     double basis_scale;
     double *basis_work, *complex_work;
     double control_ad[DIM(N_CONTROL)], control_bd[DIM(N_CONTROL)][2], control_c[DIM(N_CONTROL)];
@@ -114,11 +128,15 @@ struct Core {
 
     /* state */
     long long n;
-    double state[NS], previous_force[NP], control_state[DIM(N_CONTROL)];
+    double states[2][NS]; /* the state is states[current]; a step writes the other one */
+    int current;
+    double previous_force[NP], control_state[DIM(N_CONTROL)];
     double last_force[3], last_chip;
 };
 
-static void middle_rows(Core *c);
+#define STATE(c) ((c)->states[(c)->current])
+
+static void step_rows(Core *c);
 
 static void log_message(Core *c, CoreStatus status, const char *message) {
     if (c->env.log && (status != CORE_OK || c->env.debug)) c->env.log(c->env.env, status, message);
@@ -337,6 +355,24 @@ static void load_export_basis(Core *c) {
     c->have_basis = N_BLOCKS > 1;
 }
 
+/* The bands of the block-diagonal Phi_z and Phi_half_z: the half-bandwidth is that of the largest block (1 for
+ * 2 x 2 and 1 x 1 blocks: a tridiagonal update), and the entries of the band outside the blocks are zero. */
+static void build_bands(Core *c) {
+    int band = 0;
+    for (int s = 0; s < NS; s++) {
+        if (s - c->row_lo[s] > band) band = s - c->row_lo[s];
+        if (c->row_hi[s] - 1 - s > band) band = c->row_hi[s] - 1 - s;
+    }
+    c->band = band;
+    for (int k = -band; k <= band; k++)
+        for (int s = 0; s < NS; s++) {
+            const int column = s + k, at = (k + band) * NS + s;
+            const int inside = column >= c->row_lo[s] && column < c->row_hi[s];
+            c->band_phi[at] = inside ? c->phi_z[s * NS + column] : 0.0;
+            c->band_phi_half[at] = inside ? c->phi_half_z[s * NS + column] : 0.0;
+        }
+}
+
 /* The update in the present basis if it is block diagonal to round-off (the criterion of state_basis.py). */
 static int try_blocks(Core *c) {
     if (basis_invert(NS, c->basis, c->basis_inverse, c->basis_work, c->pivot) != 0) return -1;
@@ -357,6 +393,7 @@ static int try_blocks(Core *c) {
             c->gamma_half_z[p * NS + s] = gh;
         }
     c->dense = 0;
+    build_bands(c);
     return 0;
 }
 
@@ -409,7 +446,7 @@ static void choose_basis(Core *c) {
             c->rows_d[s * NP + p] = d;
             c->rows_v[s * NP + p] = v;
         }
-    middle_rows(c);
+    step_rows(c);
 }
 
 /* The structure (K, C, P) at the current speed and its zero-order holds over dt and dt / 2;
@@ -463,12 +500,12 @@ static CoreStatus discretise(Core *c) {
     {
         /* the state carries over into the basis of the new structure */
         double physical[NS];
-        to_physical(c, c->state, physical);
+        to_physical(c, STATE(c), physical);
         choose_basis(c);
         for (int s = 0; s < NS; s++) {
             double acc = 0.0;
             for (int q = 0; q < NS; q++) acc += c->basis_inverse[s * NS + q] * physical[q];
-            c->state[s] = acc;
+            STATE(c)[s] = acc;
         }
     }
 #if N_CONTROL > 0
@@ -545,20 +582,9 @@ static void point_values(const Core *c, const double *x, int m, double *u, doubl
     }
 }
 
-static void record_history(Core *c) {
+/* The tool tip x, y at the present step boundary n into the chatter history. */
+static void record_history(Core *c, double x, double y) {
     const int slot = (int)(c->n % c->history_length);
-    double x = 0.0, y = 0.0;
-    if (c->dense) {
-        for (int q = 0; q < N_DOFS; q++) {
-            x += c->shape[0 * N_DOFS + q] * c->state[q];
-            y += c->shape[1 * N_DOFS + q] * c->state[q];
-        }
-    } else {
-        for (int s = 0; s < NS; s++) {
-            x += c->rows_d[s * NP + 0] * c->state[s];
-            y += c->rows_d[s * NP + 1] * c->state[s];
-        }
-    }
     c->history[2 * slot] = x;
     c->history[2 * slot + 1] = y;
 }
@@ -595,9 +621,10 @@ static double chatter_indicator(const Core *c) {
     return sqrt(num / (2.0 * den));
 }
 
-/* next = Phi x + Gamma f: the dense update, or the blocks in the basis */
-static void advance_state(const Core *c, const double *x, const double *phi, const double *phi_z,
-                          const double *gamma, const double *gamma_z, const double *force, double *next) {
+/* next = Phi x + Gamma f: the dense update, or the bands of the block-diagonal update in the basis */
+static void advance_state(const Core *c, const double *restrict x, const double *restrict phi,
+                          const double *restrict band, const double *restrict gamma,
+                          const double *restrict gamma_z, const double *restrict force, double *restrict next) {
     if (c->dense) {
         for (int s = 0; s < NS; s++) next[s] = 0.0;
         for (int q = 0; q < NS; q++) {
@@ -605,22 +632,35 @@ static void advance_state(const Core *c, const double *x, const double *phi, con
             const double *column = phi + q * NS;
             for (int s = 0; s < NS; s++) next[s] += column[s] * xq;
         }
-    } else {
-        for (int s = 0; s < NS; s++) {
-            const double *row = phi_z + s * NS;
-            const int lo = c->row_lo[s], hi = c->row_hi[s];
-            if (hi - lo == 2) { /* a damped mode: the usual block */
-                next[s] = row[lo] * x[lo] + row[lo + 1] * x[lo + 1];
-                continue;
-            }
-            double acc = 0.0;
-            for (int r = lo; r < hi; r++) acc += row[r] * x[r];
+    } else if (c->band == 1) {
+        /* 2 x 2 and 1 x 1 blocks: next[s] = lower[s] x[s-1] + diagonal[s] x[s] + upper[s] x[s+1], elementwise */
+        const double *lower = band, *diagonal = band + NS, *upper = band + 2 * NS;
+        next[0] = diagonal[0] * x[0] + upper[0] * x[1];
+        next[NS - 1] = lower[NS - 1] * x[NS - 2] + diagonal[NS - 1] * x[NS - 1];
+        for (int p = 0; p < NP; p++) {
+            next[0] += gamma_z[p * NS] * force[p];
+            next[NS - 1] += gamma_z[p * NS + NS - 1] * force[p];
+        }
+        for (int s = 1; s < NS - 1; s++) {
+            double acc = lower[s] * x[s - 1] + diagonal[s] * x[s] + upper[s] * x[s + 1];
+            for (int p = 0; p < NP; p++) acc += gamma_z[p * NS + s] * force[p];
             next[s] = acc;
+        }
+        return;
+    } else {
+        /* larger blocks (clusters of equal modes): a diagonal at a time, each term in the order of the columns */
+        const int width = c->band;
+        for (int s = 0; s < NS; s++) next[s] = 0.0;
+        for (int k = -width; k <= width; k++) {
+            const double *diagonal = band + (k + width) * NS;
+            const int first = k < 0 ? -k : 0, last = k > 0 ? NS - k : NS;
+            for (int s = first; s < last; s++) next[s] += diagonal[s] * x[s + k];
         }
         gamma = gamma_z;
     }
     for (int p = 0; p < NP; p++) {
         const double fp = force[p];
+        if (fp == 0.0) continue; /* no force on the point (out of the cut): its column adds nothing */
         const double *column = gamma + p * NS;
         for (int s = 0; s < NS; s++) next[s] += column[s] * fp;
     }
@@ -628,22 +668,21 @@ static void advance_state(const Core *c, const double *x, const double *phi, con
 
 /* x_m = Phi_half x + Gamma_half f_prev */
 static void predict_middle(const Core *c, double *middle) {
-    advance_state(c, c->state, c->phi_half, c->phi_half_z, c->gamma_half, c->gamma_half_z, c->previous_force,
+    advance_state(c, STATE(c), c->phi_half, c->band_phi_half, c->gamma_half, c->gamma_half_z, c->previous_force,
                   middle);
 }
 
-/* The rows giving the points' displacements and velocities at the predicted mid-step state directly from the
- * state and the previous forces (the mid-step state itself is not needed at every step). */
-static void middle_rows(Core *c) {
+/* The rows of a step: the points' displacements and velocities at the predicted mid-step state from the state
+ * and the previous forces (through Phi_half, Gamma_half), and the tool tip at the next step boundary from the
+ * state and the step's forces (through Phi, Gamma), so that neither state is formed for them. */
+static void step_rows(Core *c) {
     double unit[NS > NP ? NS : NP], zero[NS > NP ? NS : NP], column[NS];
     memset(zero, 0, sizeof(zero));
     for (int k = 0; k < NS + NP; k++) {
         memset(unit, 0, sizeof(unit));
         unit[k < NS ? k : k - NS] = 1.0;
-        if (k < NS)
-            advance_state(c, unit, c->phi_half, c->phi_half_z, c->gamma_half, c->gamma_half_z, zero, column);
-        else
-            advance_state(c, zero, c->phi_half, c->phi_half_z, c->gamma_half, c->gamma_half_z, unit, column);
+        const double *x = k < NS ? unit : zero, *f = k < NS ? zero : unit;
+        advance_state(c, x, c->phi_half, c->band_phi_half, c->gamma_half, c->gamma_half_z, f, column);
         for (int p = 0; p < NP; p++) {
             double d = 0.0, v = 0.0;
             for (int s = 0; s < NS; s++) {
@@ -651,46 +690,63 @@ static void middle_rows(Core *c) {
                 v += c->rows_v[s * NP + p] * column[s];
             }
             if (k < NS) {
-                c->mid_d[k * NP + p] = d;
-                c->mid_v[k * NP + p] = v;
+                c->step_rows[ROW_AT(k, p)] = d;
+                c->step_rows[ROW_AT(k, NP + p)] = v;
             } else {
-                c->mid_force_d[(k - NS) * NP + p] = d;
-                c->mid_force_v[(k - NS) * NP + p] = v;
+                c->mid_force_rows[(k - NS) * 2 * NP + p] = d;
+                c->mid_force_rows[(k - NS) * 2 * NP + NP + p] = v;
             }
+        }
+        advance_state(c, x, c->phi, c->band_phi, c->gamma, c->gamma_z, f, column);
+        for (int p = 0; p < 2; p++) {
+            double d = 0.0;
+            for (int s = 0; s < NS; s++) d += c->rows_d[s * NP + p] * column[s];
+            if (k < NS) c->step_rows[ROW_AT(k, 2 * NP + p)] = d;
+            else c->tip_force_rows[(k - NS) * 2 + p] = d;
         }
     }
 }
 
-/* Displacements u and velocities v of all points at the predicted mid-step state. */
-static void middle_points(const Core *c, double *u, double *v) {
-    double su[NP], sv[NP];
-    for (int p = 0; p < NP; p++) su[p] = sv[p] = 0.0;
-    for (int s = 0; s < NS; s++) {
-        const double xs = c->state[s];
-        const double *rd = c->mid_d + s * NP, *rv = c->mid_v + s * NP;
-        for (int p = 0; p < NP; p++) {
-            su[p] += rd[p] * xs;
-            sv[p] += rv[p] * xs;
-        }
+/* Displacements u and velocities v of all points at the predicted mid-step state, and the part of the tool tip
+ * at the next boundary that the state gives (tip[2]): one pass over the state, two partial sums per row. */
+static void step_points(const Core *c, double *u, double *v, double *tip) {
+    const double *z = STATE(c);
+    double acc[ROWS][2]; /* the partial sums over the even and the odd states, side by side */
+#ifdef PAIRED_SSE2
+    __m128d sums[ROWS];
+    for (int j = 0; j < ROWS; j++) sums[j] = _mm_setzero_pd();
+    for (int s = 0; s < NS; s += 2) {
+        const __m128d pair = _mm_loadu_pd(z + s);
+        const double *row = c->step_rows + s * ROWS;
+        for (int j = 0; j < ROWS; j++) sums[j] = _mm_add_pd(sums[j], _mm_mul_pd(_mm_loadu_pd(row + 2 * j), pair));
     }
+    for (int j = 0; j < ROWS; j++) _mm_storeu_pd(acc[j], sums[j]);
+#else
+    for (int j = 0; j < ROWS; j++) acc[j][0] = acc[j][1] = 0.0;
+    for (int s = 0; s < NS; s += 2) { /* NS = 2 N_DOFS is even */
+        const double *row = c->step_rows + s * ROWS;
+        for (int j = 0; j < ROWS; j++)
+            for (int l = 0; l < 2; l++) acc[j][l] += row[2 * j + l] * z[s + l];
+    }
+#endif
     for (int q = 0; q < NP; q++) {
         const double fq = c->previous_force[q];
-        const double *rd = c->mid_force_d + q * NP, *rv = c->mid_force_v + q * NP;
-        for (int p = 0; p < NP; p++) {
-            su[p] += rd[p] * fq;
-            sv[p] += rv[p] * fq;
-        }
+        if (fq == 0.0) continue;
+        const double *row = c->mid_force_rows + q * 2 * NP;
+        for (int j = 0; j < 2 * NP; j++) acc[j][0] += row[j] * fq;
     }
     for (int p = 0; p < NP; p++) {
-        u[p] = su[p];
-        v[p] = sv[p];
+        u[p] = acc[p][0] + acc[p][1];
+        v[p] = acc[NP + p][0] + acc[NP + p][1];
     }
+    tip[0] = acc[2 * NP][0] + acc[2 * NP][1];
+    tip[1] = acc[2 * NP + 1][0] + acc[2 * NP + 1][1];
 }
 
 static void update_outputs(Core *c) {
     double *r = c->real;
     double u[NP], v[NP];
-    point_values(c, c->state, NP, u, v);
+    point_values(c, STATE(c), NP, u, v);
     for (int d = 0; d < 3; d++) {
         r[R_TOOL_TIP + d] = u[d];
         r[R_TOOL_TIP_VELOCITY + d] = v[d];
@@ -721,7 +777,8 @@ CoreStatus core_exit_initialization(Core *c) {
     c->segment_step = 0;
     use_dense(c); /* the state is zero in any basis; discretise chooses it */
     c->have_basis = 0;
-    memset(c->state, 0, sizeof(c->state));
+    memset(c->states, 0, sizeof(c->states));
+    c->current = 0;
     memset(c->previous_force, 0, sizeof(c->previous_force));
     memset(c->control_state, 0, sizeof(c->control_state));
     memset(c->last_force, 0, sizeof(c->last_force));
@@ -731,7 +788,11 @@ CoreStatus core_exit_initialization(Core *c) {
         return CORE_ERROR;
     }
     c->mode = MODE_STEP;
-    record_history(c);
+    {
+        double u[NP], v[NP];
+        point_values(c, STATE(c), NP, u, v);
+        record_history(c, u[0], u[1]);
+    }
     update_outputs(c);
     return CORE_OK;
 }
@@ -741,8 +802,8 @@ static int take_step(Core *c) {
     const double *r = c->real;
     const long long n = c->n;
     const int bins = c->bins, slices = c->slices;
-    double u[NP], v[NP], f[NP], next[NS];
-    middle_points(c, u, v);
+    double u[NP], v[NP], f[NP], tip[2];
+    step_points(c, u, v, tip);
     for (int p = 0; p < NP; p++) {
         f[p] = 0.0;
         if (!(isfinite(u[p]) && isfinite(v[p]))) return -1;
@@ -828,12 +889,17 @@ static int take_step(Core *c) {
     f[SENSOR_POINT_X] += r[R_ACTUATOR_FORCE];
     f[SENSOR_POINT_Y] += r[R_ACTUATOR_FORCE + 1];
 
-    /* exact zero-order-hold update */
-    advance_state(c, c->state, c->phi, c->phi_z, c->gamma, c->gamma_z, f, next);
-    memcpy(c->state, next, sizeof(next));
-    memcpy(c->previous_force, f, sizeof(f));
+    /* exact zero-order-hold update, into the other state buffer */
+    advance_state(c, STATE(c), c->phi, c->band_phi, c->gamma, c->gamma_z, f, c->states[1 - c->current]);
+    c->current = 1 - c->current;
+    for (int p = 0; p < NP; p++) {
+        c->previous_force[p] = f[p];
+        if (f[p] == 0.0) continue;
+        tip[0] += c->tip_force_rows[2 * p] * f[p];
+        tip[1] += c->tip_force_rows[2 * p + 1] * f[p];
+    }
     c->n = n + 1;
-    record_history(c);
+    record_history(c, tip[0], tip[1]);
     return 0;
 }
 
