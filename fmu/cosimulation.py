@@ -71,20 +71,23 @@ class instance:
     ``setInteger``/``getInteger`` mapped to the FMI 3.0 calls), instantiated,
     initialised at ``start_time`` with the start values set, and
     ``slave.vr[name]`` the value references; it is terminated and freed at the
-    end. ``log`` receives ``(status, message)`` of the FMU's log messages.
+    end. ``log`` receives ``(status, message)`` of the FMU's log messages;
+    ``debug`` also asks for its informational ones (FMI ``loggingOn``), such
+    as the form of the state update the cutting model chose.
     ``directory``: an already extracted FMU (instances of one directory share
     its loaded library); by default the FMU is extracted to a temporary folder.
     """
 
     def __init__(self, path: str | Path, start_values: dict | None = None, start_time: float = 0.0,
                  instance_name: str = "instance", log: Callable[[int, str], None] | None = None,
-                 directory: str | Path | None = None):
+                 directory: str | Path | None = None, debug: bool = False):
         self.path = Path(path)
         self.start_values = dict(start_values or {})
         self.start_time = start_time
         self.instance_name = instance_name
         self.log = log
         self.given_directory = directory
+        self.debug = debug
 
     def __enter__(self):
         from fmpy import extract, read_model_description
@@ -100,12 +103,12 @@ class instance:
             if md.fmiVersion == "2.0":
                 slave = FMU2Slave(**common)
                 self._callbacks = _fmi2_callbacks(self.log)  # kept alive as long as the instance
-                slave.instantiate(callbacks=self._callbacks)
+                slave.instantiate(callbacks=self._callbacks, loggingOn=self.debug)
                 slave.setupExperiment(startTime=self.start_time)
                 slave.enterInitializationMode()
             else:
                 slave = _fmu3_slave()(**common)
-                slave.instantiate(logMessage=_fmi3_logger(self.log))
+                slave.instantiate(loggingOn=self.debug, logMessage=_fmi3_logger(self.log))
                 slave.enterInitializationMode(startTime=self.start_time)
             _set(slave, variables, self.start_values)
             slave.exitInitializationMode()

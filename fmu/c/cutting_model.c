@@ -128,13 +128,16 @@ struct Core {
 
     /* state */
     long long n;
-    double states[2][NS]; /* the state is states[current]; a step writes the other one */
+    int phase; /* n mod bins */
+    /* the state is STATE(c), states[current] past its leading zero; a step writes the other one. Every vector the
+     * update advances has a zero before and after it, so that the tridiagonal update needs no end cases. */
+    double states[2][NS + 2];
     int current;
     double previous_force[NP], control_state[DIM(N_CONTROL)];
     double last_force[3], last_chip;
 };
 
-#define STATE(c) ((c)->states[(c)->current])
+#define STATE(c) ((c)->states[(c)->current] + 1)
 
 static void step_rows(Core *c);
 
@@ -433,8 +436,13 @@ static void choose_basis(Core *c) {
         use_dense(c);
         c->have_basis = 0; /* start again from the export basis at the next change */
     }
-    log_message(c, CORE_OK, c->dense ? "state update: dense (no basis makes it block diagonal to round-off)"
-                                     : "state update: block diagonal in the modal basis");
+    if (c->dense) {
+        log_message(c, CORE_OK, "state update: dense (no basis makes it block diagonal to round-off)");
+    } else {
+        snprintf(c->message, sizeof(c->message), "state update: block diagonal in the modal basis, a band of "
+                 "half-width %d", c->band);
+        log_message(c, CORE_OK, c->message);
+    }
     /* the point rows in the basis: u = P q = [P 0] T z, v = [0 P] T z */
     for (int s = 0; s < NS; s++)
         for (int p = 0; p < NP; p++) {
@@ -633,15 +641,10 @@ static void advance_state(const Core *c, const double *restrict x, const double 
             for (int s = 0; s < NS; s++) next[s] += column[s] * xq;
         }
     } else if (c->band == 1) {
-        /* 2 x 2 and 1 x 1 blocks: next[s] = lower[s] x[s-1] + diagonal[s] x[s] + upper[s] x[s+1], elementwise */
+        /* 2 x 2 and 1 x 1 blocks: next[s] = lower[s] x[s-1] + diagonal[s] x[s] + upper[s] x[s+1] + Gamma_z f,
+         * elementwise (x[-1] = x[NS] = 0, lower[0] = upper[NS - 1] = 0) */
         const double *lower = band, *diagonal = band + NS, *upper = band + 2 * NS;
-        next[0] = diagonal[0] * x[0] + upper[0] * x[1];
-        next[NS - 1] = lower[NS - 1] * x[NS - 2] + diagonal[NS - 1] * x[NS - 1];
-        for (int p = 0; p < NP; p++) {
-            next[0] += gamma_z[p * NS] * force[p];
-            next[NS - 1] += gamma_z[p * NS + NS - 1] * force[p];
-        }
-        for (int s = 1; s < NS - 1; s++) {
+        for (int s = 0; s < NS; s++) {
             double acc = lower[s] * x[s - 1] + diagonal[s] * x[s] + upper[s] * x[s + 1];
             for (int p = 0; p < NP; p++) acc += gamma_z[p * NS + s] * force[p];
             next[s] = acc;
@@ -676,12 +679,12 @@ static void predict_middle(const Core *c, double *middle) {
  * and the previous forces (through Phi_half, Gamma_half), and the tool tip at the next step boundary from the
  * state and the step's forces (through Phi, Gamma), so that neither state is formed for them. */
 static void step_rows(Core *c) {
-    double unit[NS > NP ? NS : NP], zero[NS > NP ? NS : NP], column[NS];
+    double unit[NS + NP + 2], zero[NS + NP + 2], column[NS]; /* the vectors start past a zero (see states) */
     memset(zero, 0, sizeof(zero));
     for (int k = 0; k < NS + NP; k++) {
         memset(unit, 0, sizeof(unit));
-        unit[k < NS ? k : k - NS] = 1.0;
-        const double *x = k < NS ? unit : zero, *f = k < NS ? zero : unit;
+        unit[1 + (k < NS ? k : k - NS)] = 1.0;
+        const double *x = (k < NS ? unit : zero) + 1, *f = (k < NS ? zero : unit) + 1;
         advance_state(c, x, c->phi_half, c->band_phi_half, c->gamma_half, c->gamma_half_z, f, column);
         for (int p = 0; p < NP; p++) {
             double d = 0.0, v = 0.0;
@@ -773,6 +776,7 @@ CoreStatus core_exit_initialization(Core *c) {
         return CORE_ERROR;
     }
     c->n = 0;
+    c->phase = 0;
     c->segment_time = c->time;
     c->segment_step = 0;
     use_dense(c); /* the state is zero in any basis; discretise chooses it */
@@ -819,8 +823,9 @@ static int take_step(Core *c) {
     const double width = n >= c->ramp_steps ? c->slice_width : c->slice_width * (double)(n + 1) / (double)c->ramp_steps;
     double fx = 0.0, fy = 0.0, fz = 0.0, chip = 0.0;
     for (int j = 0; j < TEETH; j++) {
-        /* the kernel's bin (n + tooth_bin - lag) mod bins, with one division per tooth */
-        const int base = (int)floor_mod(n + c->tooth_bin[j], bins);
+        /* the kernel's bin (n + tooth_bin - lag) mod bins, without a division */
+        int base = c->phase + (int)c->tooth_bin[j];
+        if (base >= bins) base -= bins;
         for (int k = 0; k < slices; k++) {
             int b = base - c->lag_bins[k];
             if (b < 0) b += bins;
@@ -890,7 +895,7 @@ static int take_step(Core *c) {
     f[SENSOR_POINT_Y] += r[R_ACTUATOR_FORCE + 1];
 
     /* exact zero-order-hold update, into the other state buffer */
-    advance_state(c, STATE(c), c->phi, c->band_phi, c->gamma, c->gamma_z, f, c->states[1 - c->current]);
+    advance_state(c, STATE(c), c->phi, c->band_phi, c->gamma, c->gamma_z, f, c->states[1 - c->current] + 1);
     c->current = 1 - c->current;
     for (int p = 0; p < NP; p++) {
         c->previous_force[p] = f[p];
@@ -899,6 +904,7 @@ static int take_step(Core *c) {
         tip[1] += c->tip_force_rows[2 * p + 1] * f[p];
     }
     c->n = n + 1;
+    if (++c->phase == bins) c->phase = 0;
     record_history(c, tip[0], tip[1]);
     return 0;
 }
