@@ -17,9 +17,12 @@ wall times (best of 3 after a warm-up), real-time factors (simulated seconds
 per wall second) and the ratio to the native simulation, all in the same run.
 Targets for the reference spindle: real-time factor >= 50 in the fmpy
 master loop at 1 ms, >= 100 for the C model alone. Both FMUs advance the
-structure in its block-diagonal basis (:mod:`spindlekit.timedomain.state_basis`);
-the baseline in the same run is the same FMU with the dense update (an
-export whose basis is the identity, the C model as it was).
+structure in its block-diagonal basis (:mod:`spindlekit.timedomain.state_basis`),
+held as bands (tridiagonal for the 2 x 2 blocks of the modes, seven
+diagonals for 4 x 4 blocks of coinciding modes), with the mid-step points
+and the tool-tip history from one pass over the state. The baseline in the
+same run is the same C model with the dense update (an export whose basis
+is the identity); the speed-up of the banded update over it is printed.
 """
 
 from __future__ import annotations
@@ -100,6 +103,8 @@ def case(name: str, structure, process: CuttingProcess, folder: Path, **options)
                             ("dense update, fmpy loop 1 ms", dense_loop)):
             print(f"  FMU {version} {label:28s} {wall * 1e3:7.1f} ms   real-time factor {SIMULATED / wall:6.1f}"
                   f"   ratio to native {native / wall:5.2f}")
+        print(f"  FMU {version} banded over dense update: {dense_alone / alone:4.2f} x faster (one doStep), "
+              f"{dense_loop / loop:4.2f} x (fmpy loop)")
 
 
 def main() -> None:

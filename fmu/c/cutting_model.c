@@ -20,6 +20,12 @@
  * O(states x points). The basis computed at export is the start; when the structure changes (a
  * tunable parameter, the speed through the gyroscopic terms) it is refined by inverse subspace
  * iteration, and where no basis makes the update block diagonal to round-off the dense update is used.
+ * The blocks are held as bands built from the block form whenever it is (re)computed: row s of the update is
+ * the sum over |k| <= half-width of band[k][s] z[s + k], tridiagonal for 2 x 2 blocks and seven diagonals for
+ * the 4 x 4 blocks of coinciding x and y modes, so that the update runs elementwise over the state. The points'
+ * mid-step displacements and velocities (step 1) and the tool tip at the next boundary (the chatter history)
+ * come from one pass over the state with rows precomposed with Phi_half, Gamma_half and Phi, Gamma (step_rows):
+ * the same sums in another order. A Gamma column whose force is exactly zero is skipped.
  *
  * The step is an angle increment: its duration dt = 60 / (speed steps_per_revolution)
  * follows the spindle_speed input, and the surface memory (indexed by angle bin)
@@ -641,15 +647,21 @@ static void advance_state(const Core *c, const double *restrict x, const double 
             for (int s = 0; s < NS; s++) next[s] += column[s] * xq;
         }
     } else if (c->band == 1) {
-        /* 2 x 2 and 1 x 1 blocks: next[s] = lower[s] x[s-1] + diagonal[s] x[s] + upper[s] x[s+1] + Gamma_z f,
-         * elementwise (x[-1] = x[NS] = 0, lower[0] = upper[NS - 1] = 0) */
+        /* 2 x 2 and 1 x 1 blocks: next[s] = lower[s] x[s-1] + diagonal[s] x[s] + upper[s] x[s+1], elementwise
+         * (x[-1] = x[NS] = 0, lower[0] = upper[NS - 1] = 0); with every force on, Gamma_z f in the same pass */
         const double *lower = band, *diagonal = band + NS, *upper = band + 2 * NS;
-        for (int s = 0; s < NS; s++) {
-            double acc = lower[s] * x[s - 1] + diagonal[s] * x[s] + upper[s] * x[s + 1];
-            for (int p = 0; p < NP; p++) acc += gamma_z[p * NS + s] * force[p];
-            next[s] = acc;
+        int loaded = 1;
+        for (int p = 0; p < NP; p++) loaded = loaded && force[p] != 0.0;
+        if (loaded) {
+            for (int s = 0; s < NS; s++) {
+                double acc = lower[s] * x[s - 1] + diagonal[s] * x[s] + upper[s] * x[s + 1];
+                for (int p = 0; p < NP; p++) acc += gamma_z[p * NS + s] * force[p];
+                next[s] = acc;
+            }
+            return;
         }
-        return;
+        for (int s = 0; s < NS; s++) next[s] = lower[s] * x[s - 1] + diagonal[s] * x[s] + upper[s] * x[s + 1];
+        gamma = gamma_z;
     } else {
         /* larger blocks (clusters of equal modes): a diagonal at a time, each term in the order of the columns */
         const int width = c->band;
