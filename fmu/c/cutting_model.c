@@ -118,8 +118,10 @@ struct Core {
     double phi_z[NS * NS], phi_half_z[NS * NS];     /* row-major, zero outside the blocks */
     double gamma_z[NS * NP], gamma_half_z[NS * NP]; /* column-major (s fastest) */
     /* the blocks as bands: the coefficient of z[s + k] in row s (|k| <= band) at [(k + band) * NS + s] */
-    int band;
-    double band_phi[(2 * NS - 1) * NS], band_phi_half[(2 * NS - 1) * NS];
+    int band, paired; /* paired: every block of at most two states lies within a pair (2 i, 2 i + 1) */
+    /* (2 band + 1) diagonals; for paired blocks also, after the three diagonals, the coefficient of the other state
+     * of the pair, partner[s] (of z[s ^ 1]) */
+    double band_phi[(2 * NS + 1) * NS], band_phi_half[(2 * NS + 1) * NS];
     double rows_d[NS * NP], rows_v[NS * NP]; /* point rows in the basis, transposed: [s * NP + p] */
     /* the rows of a step (step_rows): [s * ROWS + j] the mid-step u (j < NP), v (j < 2 NP) and the tool tip after
      * the step (j = 2 NP, 2 NP + 1) per unit z[s]; per unit previous force q the mid-step u, v at [q * 2 NP + j];
@@ -380,6 +382,16 @@ static void build_bands(Core *c) {
             c->band_phi[at] = inside ? c->phi_z[s * NS + column] : 0.0;
             c->band_phi_half[at] = inside ? c->phi_half_z[s * NS + column] : 0.0;
         }
+    int paired = band == 1;
+    for (int s = 0; s < NS && paired; s++) paired = c->row_lo[s] >= (s & ~1) && c->row_hi[s] <= (s & ~1) + 2;
+    c->paired = paired;
+    if (paired)
+        for (int s = 0; s < NS; s++) {
+            const int other = s ^ 1;
+            const int inside = other >= c->row_lo[s] && other < c->row_hi[s];
+            c->band_phi[3 * NS + s] = inside ? c->phi_z[s * NS + other] : 0.0;
+            c->band_phi_half[3 * NS + s] = inside ? c->phi_half_z[s * NS + other] : 0.0;
+        }
 }
 
 /* The update in the present basis if it is block diagonal to round-off (the criterion of state_basis.py). */
@@ -635,6 +647,31 @@ static double chatter_indicator(const Core *c) {
     return sqrt(num / (2.0 * den));
 }
 
+/* next[s] = diagonal[s] x[s] + partner[s] x[s ^ 1] (+ Gamma_z f when with_gamma), a pair of states at a time */
+static inline void paired_update(const double *restrict x, const double *restrict diagonal,
+                                 const double *restrict partner, const double *restrict gamma_z,
+                                 const double *restrict force, int with_gamma, double *restrict next) {
+#ifdef PAIRED_SSE2
+    __m128d held[NP];
+    for (int p = 0; p < NP; p++) held[p] = _mm_set1_pd(force[p]);
+    for (int s = 0; s < NS; s += 2) {
+        const __m128d pair = _mm_loadu_pd(x + s), swapped = _mm_shuffle_pd(pair, pair, 1);
+        __m128d acc = _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(diagonal + s), pair),
+                                 _mm_mul_pd(_mm_loadu_pd(partner + s), swapped));
+        if (with_gamma)
+            for (int p = 0; p < NP; p++) acc = _mm_add_pd(acc, _mm_mul_pd(_mm_loadu_pd(gamma_z + p * NS + s), held[p]));
+        _mm_storeu_pd(next + s, acc);
+    }
+#else
+    for (int s = 0; s < NS; s++) {
+        double acc = diagonal[s] * x[s] + partner[s] * x[s ^ 1];
+        if (with_gamma)
+            for (int p = 0; p < NP; p++) acc += gamma_z[p * NS + s] * force[p];
+        next[s] = acc;
+    }
+#endif
+}
+
 /* next = Phi x + Gamma f: the dense update, or the bands of the block-diagonal update in the basis */
 static void advance_state(const Core *c, const double *restrict x, const double *restrict phi,
                           const double *restrict band, const double *restrict gamma,
@@ -652,15 +689,20 @@ static void advance_state(const Core *c, const double *restrict x, const double 
         const double *lower = band, *diagonal = band + NS, *upper = band + 2 * NS;
         int loaded = 1;
         for (int p = 0; p < NP; p++) loaded = loaded && force[p] != 0.0;
-        if (loaded) {
+        if (c->paired) {
+            /* the blocks within pairs: the same sums as diagonal[s] x[s] + partner[s] x[s ^ 1] */
+            if (loaded) paired_update(x, diagonal, band + 3 * NS, gamma_z, force, 1, next);
+            else paired_update(x, diagonal, band + 3 * NS, gamma_z, force, 0, next);
+        } else if (loaded) {
             for (int s = 0; s < NS; s++) {
                 double acc = lower[s] * x[s - 1] + diagonal[s] * x[s] + upper[s] * x[s + 1];
                 for (int p = 0; p < NP; p++) acc += gamma_z[p * NS + s] * force[p];
                 next[s] = acc;
             }
-            return;
+        } else {
+            for (int s = 0; s < NS; s++) next[s] = lower[s] * x[s - 1] + diagonal[s] * x[s] + upper[s] * x[s + 1];
         }
-        for (int s = 0; s < NS; s++) next[s] = lower[s] * x[s - 1] + diagonal[s] * x[s] + upper[s] * x[s + 1];
+        if (loaded) return;
         gamma = gamma_z;
     } else {
         /* larger blocks (clusters of equal modes): a diagonal at a time, each term in the order of the columns */
