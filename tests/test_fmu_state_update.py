@@ -1,14 +1,19 @@
 """The cutting FMU's banded state update against its dense update and against the native kernel."""
 
+import subprocess
+import tempfile
+import zipfile
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 
 import numpy as np
 import pytest
+from fmpy import read_model_description
 
 from spindlekit import fmu
 from spindlekit.assemblies import maxmill
 from spindlekit.components import CuttingProcess, EndMill
-from spindlekit.fmu import interface
+from spindlekit.fmu import build, interface
 from spindlekit.fmu.cosimulation import instance
 from spindlekit.fmu.reference import NativeRun
 from spindlekit.timedomain import simulation as simulate
@@ -32,23 +37,45 @@ def structures():
     }
 
 
+def portable_build(path, target):
+    """A copy of the FMU ``path`` rebuilt with the C model's plain loops in place of its SSE2 sums (as on targets
+    without SSE2), at ``target``."""
+    with tempfile.TemporaryDirectory() as scratch:
+        folder = Path(scratch)
+        with zipfile.ZipFile(path) as archive:
+            archive.extractall(folder)
+        identifier = read_model_description(str(path)).coSimulation.modelIdentifier
+        sources = [f"{name}.c" for name in ("cutting_model", "state_basis", "matrix_exponential", "fmu_variables",
+                                             "fmi2_cosimulation")]
+        binary = folder / "binaries" / build.platform_folders()["2.0"] / f"{identifier}.so"
+        subprocess.run([build.compiler(), *build.COMPILER_OPTIONS.split(), "-DCUTTING_MODEL_PORTABLE", "-shared",
+                        "-I", str(folder / "sources"), *(str(folder / "sources" / name) for name in sources),
+                        "-o", str(binary), "-lm"], check=True, capture_output=True)
+        build.pack(folder, target)
+    return target
+
+
 @pytest.fixture(scope="module")
 def exported(structures, tmp_path_factory):
-    """Per structure the FMU as exported (block basis) and with the identity basis (the dense update)."""
+    """Per structure the FMU as exported (block basis) and with the identity basis (the dense update); the
+    gyroscopic one also rebuilt with the portable loops."""
     folder = tmp_path_factory.mktemp("banded")
-
-    def build(update):
-        # the compiler runs outside the interpreter: the structures' FMUs are built side by side
-        with ThreadPoolExecutor(max_workers=2) as pool:
-            jobs = {name: pool.submit(fmu.export, structure, SLOT, folder / f"{name.replace(' ', '_')}_{update}.fmu",
-                                      entry_revolutions=ENTRY, **GRID) for name, structure in structures.items()}
-            return {(name, update): job.result() for name, job in jobs.items()}
-
-    paths = build("block")
+    # the compiler runs outside the interpreter: the FMUs are built side by side
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        block = {name: pool.submit(fmu.export, structure, SLOT, folder / f"{name.replace(' ', '_')}.fmu",
+                                   entry_revolutions=ENTRY, **GRID) for name, structure in structures.items()}
+        paths = {(name, "block"): job.result() for name, job in block.items()}
     chosen = interface.state_basis
     interface.state_basis = lambda stiffness, damping: dense_basis(2 * stiffness.shape[0])
     try:
-        paths.update(build("dense"))
+        with ThreadPoolExecutor(max_workers=3) as pool:
+            jobs = {(name, "dense"): pool.submit(fmu.export, structure, SLOT,
+                                                 folder / f"{name.replace(' ', '_')}_dense.fmu",
+                                                 entry_revolutions=ENTRY, **GRID)
+                    for name, structure in structures.items()}
+            jobs["gyroscopic", "portable"] = pool.submit(portable_build, paths["gyroscopic", "block"],
+                                                         folder / "gyroscopic_portable.fmu")
+            paths.update({key: job.result() for key, job in jobs.items()})
     finally:
         interface.state_basis = chosen
     return paths
@@ -108,3 +135,17 @@ def test_a_speed_change_rederives_the_bands_and_follows_the_native_kernel(struct
     assert error.max() < 1e-10, dict(zip(names, error))
     # after the change the internal step is that of 13000 rpm: 60 doSteps of 20 old steps are 1300 new ones
     assert native.n == 60 * 20 + round(60 * 20 * 13000.0 / 12000.0)
+
+
+def test_the_portable_loops_give_the_sse2_results_bit_for_bit(exported):
+    # the same products and sums in the same order: a target without SSE2 runs the same trajectory
+    binaries = []
+    for key in (("gyroscopic", "block"), ("gyroscopic", "portable")):
+        with zipfile.ZipFile(exported[key]) as archive:
+            binaries.append(next(archive.read(n) for n in archive.namelist() if n.startswith("binaries/")))
+    assert binaries[0] != binaries[1]  # other code
+    sizes = [20 * DT] * 100
+    sse2, _, _, _ = run(exported["gyroscopic", "block"], sizes, speeds={50: 13000.0})
+    portable, _, messages, _ = run(exported["gyroscopic", "portable"], sizes, speeds={50: 13000.0})
+    assert messages == ["state update: block diagonal in the modal basis, a band of half-width 1"] * 2
+    assert np.array_equal(sse2, portable)

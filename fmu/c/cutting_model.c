@@ -61,7 +61,10 @@
 /* step_rows holds the states in pairs, the columns of the two interleaved: column j of state s at ROW_AT(s, j) */
 #define ROW_AT(s, j) (((s) & ~1) * ROWS + 2 * (j) + ((s) & 1))
 #define DIM(n) ((n) > 0 ? (n) : 1)
-#if defined(__SSE2__) || defined(_M_X64)
+/* The sums over pairs of states in SSE2 where the target has it (every x86-64); elsewhere, or built with
+ * -DCUTTING_MODEL_PORTABLE, plain C loops doing the same arithmetic in the same order (the same results, bit for
+ * bit, which the tests check). */
+#if (defined(__SSE2__) || defined(_M_X64)) && !defined(CUTTING_MODEL_PORTABLE)
 #include <emmintrin.h>
 #define PAIRED_SSE2 1
 #endif
