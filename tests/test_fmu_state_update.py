@@ -23,7 +23,7 @@ SLOT = CuttingProcess(EndMill(diameter=0.012, teeth=2), 7e8, 2.1e8, radial_immer
                       feed_per_tooth=1e-4, axial_depth=0.4e-3, speed_rpm=12000.0)
 SPR = 360
 DT = 60.0 / (SLOT.speed_rpm * SPR)
-GRID = dict(steps_per_revolution=SPR, slices=1)
+GRID = {"steps_per_revolution": SPR, "slices": 1}
 ENTRY = 1.0
 
 
