@@ -26,10 +26,10 @@ spindle at rest). The point rows become ``P_d T`` and ``P_v T``.
   e.g. at a critical speed of a circulatory rotor) the dense update is
   kept: :func:`dense_basis`, the identity with one block.
 
-The kernel reads the block form as diagonals (:func:`diagonals`): the
-blocks of at most ``b`` states fit in the ``2 b - 1`` diagonals around the
-main one, three for the usual 2 x 2 blocks. The dense update keeps the very
-loops of the dense kernel.
+The kernel reads the block form as diagonals (:func:`diagonals`): blocks
+of at most ``b`` states lie within the main diagonal and ``b - 1`` on
+either side of it, three diagonals for the usual 2 x 2 blocks. The dense
+update keeps the very loops of the dense kernel.
 """
 
 from __future__ import annotations
