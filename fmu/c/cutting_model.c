@@ -618,36 +618,99 @@ static void record_history(Core *c, double x, double y) {
     c->history[2 * slot + 1] = y;
 }
 
+/* The chatter indicator sums its window in WINDOW_LANES interleaved partial sums, x and y apart: the additions
+ * of one sum do not wait on each other, and x and y go side by side (SSE2, or the same in plain C). */
+#define WINDOW_LANES 2
+
+/* The partial sums of component d (0: x, 1: y), and of both. */
+static double lane_sum(double lanes[WINDOW_LANES][2], int d) {
+    double total = 0.0;
+    for (int k = 0; k < WINDOW_LANES; k++) total += lanes[k][d];
+    return total;
+}
+
+static double lanes_total(double lanes[WINDOW_LANES][2]) { return lane_sum(lanes, 0) + lane_sum(lanes, 1); }
+
 /* RMS change of the tool tip over one forced period relative to sqrt(2) x its RMS fluctuation,
- * over the last window: 0 for a vibration periodic at the forced period, about 1 in developed chatter. */
+ * over the last window: 0 for a vibration periodic at the forced period, about 1 in developed chatter.
+ * The ring is walked in runs where neither position wraps. */
 static double chatter_indicator(const Core *c) {
     const long long n = c->n;
     const int w = c->window_steps, period = c->period_steps, length = c->history_length;
     if (n + 1 < (long long)length) return 0.0;
-    /* ring positions of the window's first boundary and of the one a period before, advanced without division */
+    const double *h = c->history;
+    /* ring positions of the window's first boundary and of the one a period before */
     const int first = (int)((n - w + 1) % length);
-    int now = first, before = (int)((n - w + 1 - period) % length);
-    double num = 0.0, sx = 0.0, sy = 0.0, level = 0.0;
-    for (int m = 0; m < w; m++) {
-        const double x = c->history[2 * now], y = c->history[2 * now + 1];
-        const double dx = x - c->history[2 * before], dy = y - c->history[2 * before + 1];
-        num += dx * dx + dy * dy;
-        sx += x;
-        sy += y;
-        level += x * x + y * y;
-        if (++now == length) now = 0;
-        if (++before == length) before = 0;
+    double num[WINDOW_LANES][2] = {{0.0}}, sum[WINDOW_LANES][2] = {{0.0}}, level[WINDOW_LANES][2] = {{0.0}};
+    double den[WINDOW_LANES][2] = {{0.0}};
+    for (int m = 0, now = first, before = (int)((n - w + 1 - period) % length); m < w;) {
+        int run = w - m;
+        if (length - now < run) run = length - now;
+        if (length - before < run) run = length - before;
+        const double *a = h + 2 * now, *b = h + 2 * before;
+#ifdef PAIRED_SSE2
+        __m128d num_xy[WINDOW_LANES], sum_xy[WINDOW_LANES], level_xy[WINDOW_LANES];
+        for (int k = 0; k < WINDOW_LANES; k++) {
+            num_xy[k] = _mm_loadu_pd(num[k]);
+            sum_xy[k] = _mm_loadu_pd(sum[k]);
+            level_xy[k] = _mm_loadu_pd(level[k]);
+        }
+        for (int i = 0; i < run; i += WINDOW_LANES)
+            for (int k = 0; k < WINDOW_LANES && i + k < run; k++) {
+                const __m128d value = _mm_loadu_pd(a + 2 * (i + k));
+                const __m128d change = _mm_sub_pd(value, _mm_loadu_pd(b + 2 * (i + k)));
+                num_xy[k] = _mm_add_pd(num_xy[k], _mm_mul_pd(change, change));
+                sum_xy[k] = _mm_add_pd(sum_xy[k], value);
+                level_xy[k] = _mm_add_pd(level_xy[k], _mm_mul_pd(value, value));
+            }
+        for (int k = 0; k < WINDOW_LANES; k++) {
+            _mm_storeu_pd(num[k], num_xy[k]);
+            _mm_storeu_pd(sum[k], sum_xy[k]);
+            _mm_storeu_pd(level[k], level_xy[k]);
+        }
+#else
+        for (int i = 0; i < run; i += WINDOW_LANES)
+            for (int k = 0; k < WINDOW_LANES && i + k < run; k++)
+                for (int d = 0; d < 2; d++) {
+                    const double value = a[2 * (i + k) + d], change = value - b[2 * (i + k) + d];
+                    num[k][d] += change * change;
+                    sum[k][d] += value;
+                    level[k][d] += value * value;
+                }
+#endif
+        m += run;
+        now = now + run == length ? 0 : now + run;
+        before = before + run == length ? 0 : before + run;
     }
-    const double mx = sx / w, my = sy / w;
-    double den = 0.0;
-    now = first;
-    for (int m = 0; m < w; m++) {
-        const double dx = c->history[2 * now] - mx, dy = c->history[2 * now + 1] - my;
-        den += dx * dx + dy * dy;
-        if (++now == length) now = 0;
+    const double mean[2] = {lane_sum(sum, 0) / w, lane_sum(sum, 1) / w};
+    for (int m = 0, now = first; m < w;) {
+        const int run = w - m < length - now ? w - m : length - now;
+        const double *a = h + 2 * now;
+#ifdef PAIRED_SSE2
+        const __m128d centre = _mm_loadu_pd(mean);
+        __m128d den_xy[WINDOW_LANES];
+        for (int k = 0; k < WINDOW_LANES; k++) den_xy[k] = _mm_loadu_pd(den[k]);
+        for (int i = 0; i < run; i += WINDOW_LANES)
+            for (int k = 0; k < WINDOW_LANES && i + k < run; k++) {
+                const __m128d deviation = _mm_sub_pd(_mm_loadu_pd(a + 2 * (i + k)), centre);
+                den_xy[k] = _mm_add_pd(den_xy[k], _mm_mul_pd(deviation, deviation));
+            }
+        for (int k = 0; k < WINDOW_LANES; k++) _mm_storeu_pd(den[k], den_xy[k]);
+#else
+        for (int i = 0; i < run; i += WINDOW_LANES)
+            for (int k = 0; k < WINDOW_LANES && i + k < run; k++)
+                for (int d = 0; d < 2; d++) {
+                    const double deviation = a[2 * (i + k) + d] - mean[d];
+                    den[k][d] += deviation * deviation;
+                }
+#endif
+        m += run;
+        now = now + run == length ? 0 : now + run;
     }
-    if (den <= 0.0 || sqrt(den / w) <= 1e-6 * sqrt(level / w)) return 0.0; /* still: a static deflection */
-    return sqrt(num / (2.0 * den));
+    const double fluctuation = lanes_total(den);
+    if (fluctuation <= 0.0 || sqrt(fluctuation / w) <= 1e-6 * sqrt(lanes_total(level) / w))
+        return 0.0; /* still: a static deflection */
+    return sqrt(lanes_total(num) / (2.0 * fluctuation));
 }
 
 /* next[s] = diagonal[s] x[s] + partner[s] x[s ^ 1] (+ Gamma_z f when with_gamma), a pair of states at a time */
