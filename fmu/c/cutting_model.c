@@ -58,6 +58,8 @@
 /* per state, the columns of the one pass a step makes over it: the points' mid-step displacements and
  * velocities, then the tool tip x, y after the step (step_rows) */
 #define ROWS (2 * NP + 2)
+/* zeros on either side of every vector the update advances: the half-width of the 4 x 4 blocks of a rotor at rest */
+#define PAD 3
 /* step_rows holds the states in pairs, the columns of the two interleaved: column j of state s at ROW_AT(s, j) */
 #define ROW_AT(s, j) (((s) & ~1) * ROWS + 2 * (j) + ((s) & 1))
 #define DIM(n) ((n) > 0 ? (n) : 1)
@@ -141,14 +143,15 @@ struct Core {
     long long n;
     int phase; /* n mod bins */
     /* the state is STATE(c), states[current] past its leading zero; a step writes the other one. Every vector the
-     * update advances has a zero before and after it, so that the tridiagonal update needs no end cases. */
-    double states[2][NS + 2];
+     * update advances has PAD zeros before and after it, so that the updates of bands up to that half-width
+     * need no end cases. */
+    double states[2][NS + 2 * PAD];
     int current;
     double previous_force[NP], control_state[DIM(N_CONTROL)];
     double last_force[3], last_chip;
 };
 
-#define STATE(c) ((c)->states[(c)->current] + 1)
+#define STATE(c) ((c)->states[(c)->current] + PAD)
 
 static void step_rows(Core *c);
 
@@ -738,6 +741,19 @@ static inline void paired_update(const double *restrict x, const double *restric
 #endif
 }
 
+/* next[s] = sum over |k| <= width of band[k][s] x[s + k] (+ Gamma_z f when with_gamma), x with PAD zeros around */
+static inline void band_update(const double *restrict x, const double *restrict band, int width,
+                               const double *restrict gamma_z, const double *restrict force, int with_gamma,
+                               double *restrict next) {
+    for (int s = 0; s < NS; s++) {
+        double acc = 0.0;
+        for (int k = -width; k <= width; k++) acc += band[(k + width) * NS + s] * x[s + k];
+        if (with_gamma)
+            for (int p = 0; p < NP; p++) acc += gamma_z[p * NS + s] * force[p];
+        next[s] = acc;
+    }
+}
+
 /* next = Phi x + Gamma f: the dense update, or the bands of the block-diagonal update in the basis */
 static void advance_state(const Core *c, const double *restrict x, const double *restrict phi,
                           const double *restrict band, const double *restrict gamma,
@@ -771,13 +787,23 @@ static void advance_state(const Core *c, const double *restrict x, const double 
         if (loaded) return;
         gamma = gamma_z;
     } else {
-        /* larger blocks (clusters of equal modes): a diagonal at a time, each term in the order of the columns */
+        /* larger blocks (clusters of equal modes), each term in the order of the columns */
         const int width = c->band;
-        for (int s = 0; s < NS; s++) next[s] = 0.0;
-        for (int k = -width; k <= width; k++) {
-            const double *diagonal = band + (k + width) * NS;
-            const int first = k < 0 ? -k : 0, last = k > 0 ? NS - k : NS;
-            for (int s = first; s < last; s++) next[s] += diagonal[s] * x[s + k];
+        if (width <= PAD) {
+            /* within the zeros around x: every row over the same diagonals, elementwise (seven for 4 x 4 blocks) */
+            int loaded = 1;
+            for (int p = 0; p < NP; p++) loaded = loaded && force[p] != 0.0;
+            if (width == PAD && loaded) band_update(x, band, PAD, gamma_z, force, 1, next);
+            else if (width == PAD) band_update(x, band, PAD, gamma_z, force, 0, next);
+            else band_update(x, band, width, gamma_z, force, 0, next);
+            if (width == PAD && loaded) return;
+        } else {
+            for (int s = 0; s < NS; s++) next[s] = 0.0;
+            for (int k = -width; k <= width; k++) {
+                const double *diagonal = band + (k + width) * NS;
+                const int first = k < 0 ? -k : 0, last = k > 0 ? NS - k : NS;
+                for (int s = first; s < last; s++) next[s] += diagonal[s] * x[s + k];
+            }
         }
         gamma = gamma_z;
     }
@@ -799,12 +825,12 @@ static void predict_middle(const Core *c, double *middle) {
  * and the previous forces (through Phi_half, Gamma_half), and the tool tip at the next step boundary from the
  * state and the step's forces (through Phi, Gamma), so that neither state is formed for them. */
 static void step_rows(Core *c) {
-    double unit[NS + NP + 2], zero[NS + NP + 2], column[NS]; /* the vectors start past a zero (see states) */
+    double unit[NS + NP + 2 * PAD], zero[NS + NP + 2 * PAD], column[NS]; /* the vectors start past PAD zeros */
     memset(zero, 0, sizeof(zero));
     for (int k = 0; k < NS + NP; k++) {
         memset(unit, 0, sizeof(unit));
-        unit[1 + (k < NS ? k : k - NS)] = 1.0;
-        const double *x = (k < NS ? unit : zero) + 1, *f = (k < NS ? zero : unit) + 1;
+        unit[PAD + (k < NS ? k : k - NS)] = 1.0;
+        const double *x = (k < NS ? unit : zero) + PAD, *f = (k < NS ? zero : unit) + PAD;
         advance_state(c, x, c->phi_half, c->band_phi_half, c->gamma_half, c->gamma_half_z, f, column);
         for (int p = 0; p < NP; p++) {
             double d = 0.0, v = 0.0;
@@ -1015,7 +1041,7 @@ static int take_step(Core *c) {
     f[SENSOR_POINT_Y] += r[R_ACTUATOR_FORCE + 1];
 
     /* exact zero-order-hold update, into the other state buffer */
-    advance_state(c, STATE(c), c->phi, c->band_phi, c->gamma, c->gamma_z, f, c->states[1 - c->current] + 1);
+    advance_state(c, STATE(c), c->phi, c->band_phi, c->gamma, c->gamma_z, f, c->states[1 - c->current] + PAD);
     c->current = 1 - c->current;
     for (int p = 0; p < NP; p++) {
         c->previous_force[p] = f[p];
