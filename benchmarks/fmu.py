@@ -1,12 +1,15 @@
 """The cutting FMU in fmpy against the native simulation: simulated seconds per wall second.
 
-Run: ``python benchmarks/fmu.py``. Two cuts, each 1 s long:
+Run: ``python benchmarks/fmu.py``. Three cuts, each 1 s long:
 
 - the case of ``benchmarks/simulate.py``: 4 teeth, 3000 rpm, 20 axial slices
   (30 deg helix), 2 modes per direction, 360 steps per revolution (18000
   internal steps);
 - the reference spindle (its reduced FE model, 20 DOFs with the gyroscopic
-  terms), a 2-flute slot at 12000 rpm, 360 steps per revolution (72000).
+  terms), a 2-flute slot at 12000 rpm, 360 steps per revolution (72000);
+- the same cut with the spindle reduced at rest: its x and y modes coincide,
+  so the basis has 4 x 4 blocks (a band of seven diagonals), kept when the
+  C model refines it for the gyroscopic terms at the cutting speed.
 
 For each: ``simulate.milling`` of the case, and the FMU (FMI 2.0 and 3.0,
 extracted once) run three ways: one doStep over the whole second (the C
@@ -122,6 +125,9 @@ def main() -> None:
         spindle = simulate.time_structure(maxmill(), slot, slot.speed_rpm)  # reduced once for all runs
         case(f"reference spindle ({spindle.n_dofs} DOFs), 2-flute slot, 12000 rpm", spindle, slot, folder,
              steps_per_revolution=360, slices=1)
+        at_rest = simulate.time_structure(maxmill(), slot, 1e-9)
+        case(f"reference spindle reduced at rest ({at_rest.n_dofs} DOFs, 4 x 4 blocks), the same slot", at_rest, slot,
+             folder, steps_per_revolution=360, slices=1)
 
 
 if __name__ == "__main__":
