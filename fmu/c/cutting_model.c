@@ -128,7 +128,7 @@ struct Core {
      * of the pair, partner[s] (of z[s ^ 1]) */
     double band_phi[(2 * NS + 1) * NS], band_phi_half[(2 * NS + 1) * NS];
     double rows_d[NS * NP], rows_v[NS * NP]; /* point rows in the basis, transposed: [s * NP + p] */
-    /* the rows of a step (step_rows): [s * ROWS + j] the mid-step u (j < NP), v (j < 2 NP) and the tool tip after
+    /* the rows of a step (step_rows): at ROW_AT(s, j) the mid-step u (j < NP), v (j < 2 NP) and the tool tip after
      * the step (j = 2 NP, 2 NP + 1) per unit z[s]; per unit previous force q the mid-step u, v at [q * 2 NP + j];
      * per unit force q of the step the tool tip after it at [q * 2 + j] */
     double step_rows[NS * ROWS], mid_force_rows[NP * 2 * NP], tip_force_rows[NP * 2];
@@ -142,9 +142,9 @@ struct Core {
     /* state */
     long long n;
     int phase; /* n mod bins */
-    /* the state is STATE(c), states[current] past its leading zero; a step writes the other one. Every vector the
-     * update advances has PAD zeros before and after it, so that the updates of bands up to that half-width
-     * need no end cases. */
+    /* the state is STATE(c), states[current] past its PAD leading zeros; a step writes the other one. Every
+     * vector the update advances has PAD zeros before and after it, so that the updates of bands up to that
+     * half-width need no end cases. */
     double states[2][NS + 2 * PAD];
     int current;
     double previous_force[NP], control_state[DIM(N_CONTROL)];
