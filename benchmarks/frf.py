@@ -21,6 +21,9 @@ Target: < 1 s.
 
 from __future__ import annotations
 
+import contextlib
+import os
+import sys
 import time
 
 import numpy as np
@@ -82,9 +85,24 @@ def stepped_rotor_description() -> list[tuple[float, float, float, object]]:
     ]
 
 
+@contextlib.contextmanager
+def silent_standard_output():
+    """Close the process's standard output for a while: ROSS's CoolProp announces REFPROP from C on import."""
+    sys.stdout.flush()
+    saved, null = os.dup(1), os.open(os.devnull, os.O_WRONLY)
+    os.dup2(null, 1)
+    try:
+        yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(null)
+
+
 def ross_comparison() -> None:
     try:
-        import ross as rs
+        with silent_standard_output():
+            import ross as rs
     except Exception as error:  # ross is optional; any import failure means "not available"
         print(f"ross-rotordynamics not available ({type(error).__name__}); skipping the comparison")
         return

@@ -1,6 +1,7 @@
 """Run benchmark scripts and record what they print, for the benchmarks page of the documentation.
 
-Run: ``python benchmarks/record.py`` (every script) or ``python benchmarks/record.py frf stability``.
+Run: ``python benchmarks/record.py`` (every script) or ``python benchmarks/record.py frf stability``;
+a script's own options follow its name in one argument (``"stability_modes --quick"``) and are recorded.
 Each script runs in a fresh interpreter from the repository root; its
 standard output is stored, with the commit, the date, the machine, its load
 average when the run started (other work on a shared machine slows every
@@ -43,20 +44,21 @@ def _machine() -> str:
     return f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, {platform.system()}"
 
 
-def record(name: str) -> Path:
-    """Run ``benchmarks/<name>.py`` and write its record; a failing script raises with its error output."""
+def record(name: str, arguments: tuple[str, ...] = ()) -> Path:
+    """Run ``benchmarks/<name>.py`` with ``arguments`` and write its record; a failing script raises with its
+    error output."""
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), str(HERE), os.environ.get("PYTHONPATH", "")]),
            "MPLBACKEND": "Agg"}
     start = time.perf_counter()
-    done = subprocess.run([sys.executable, str(HERE / f"{name}.py")], cwd=ROOT, env=env, capture_output=True,
-                          text=True)
+    done = subprocess.run([sys.executable, str(HERE / f"{name}.py"), *arguments], cwd=ROOT, env=env,
+                          capture_output=True, text=True)
     seconds = time.perf_counter() - start
     if done.returncode != 0:
         raise RuntimeError(f"benchmarks/{name}.py failed (exit {done.returncode}):\n{done.stderr[-4000:]}")
     RESULTS.mkdir(exist_ok=True)
     path = RESULTS / f"{name}.json"
-    entry = {"script": f"benchmarks/{name}.py", "commit": _commit(),
+    entry = {"script": f"benchmarks/{name}.py", "arguments": list(arguments), "commit": _commit(),
              "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
              "machine": _machine(), "load": None if load is None else round(load, 1), "seconds": round(seconds, 1),
              "output": done.stdout}
@@ -67,13 +69,13 @@ def record(name: str) -> Path:
 
 
 def main(argv: list[str]) -> None:
-    names = argv or scripts()
-    unknown = sorted(set(names) - set(scripts()))
+    runs = [item.split() for item in argv] if argv else [[name] for name in scripts()]
+    unknown = sorted({run[0] if run else "" for run in runs} - set(scripts()))
     if unknown:
-        raise SystemExit(f"record.py: no benchmark script named {', '.join(unknown)}; the scripts are "
+        raise SystemExit(f"record.py: no benchmark script named {', '.join(map(repr, unknown))}; the scripts are "
                          f"{', '.join(scripts())}")
-    for name in names:
-        print(f"{name}: recorded in {record(name).relative_to(ROOT)}", flush=True)
+    for name, *arguments in runs:
+        print(f"{name}: recorded in {record(name, tuple(arguments)).relative_to(ROOT)}", flush=True)
 
 
 if __name__ == "__main__":

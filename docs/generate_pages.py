@@ -188,8 +188,10 @@ def write_benchmarks(scripts: Path, target: Path) -> None:
             continue
         entry = json.loads(path.read_text())
         load = f", load average {entry['load']:g} at the start" if entry.get("load") is not None else ""
-        lines += [f"Recorded at commit ``{entry['commit']}`` on {entry['date']} ({entry['machine']}{load}; the run "
-                  f"took {entry['seconds']:g} s):", "", ".. code-block:: text", ""]
+        options = " ".join(entry.get("arguments") or [])
+        ran = f" with ``{options}``" if options else ""
+        lines += [f"Recorded{ran} at commit ``{entry['commit']}`` on {entry['date']} ({entry['machine']}{load}; "
+                  f"the run took {entry['seconds']:g} s):", "", ".. code-block:: text", ""]
         lines += ["   " + line if line.strip() else "" for line in entry["output"].rstrip().splitlines()]
         lines.append("")
     target.parent.mkdir(parents=True, exist_ok=True)

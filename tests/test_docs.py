@@ -35,11 +35,14 @@ def test_the_benchmarks_page_shows_what_the_scripts_printed(tmp_path, monkeypatc
     entry = {"script": "benchmarks/frf.py", "commit": "abc1234", "date": "2026-01-01 00:00 UTC",
              "machine": "x86_64, 2 cores", "seconds": 12.5, "output": printed}
     (tmp_path / "results" / "frf.json").write_text(__import__("json").dumps(entry))
+    quick = {**entry, "script": "benchmarks/stability.py", "arguments": ["--quick"]}
+    (tmp_path / "results" / "stability.json").write_text(__import__("json").dumps(quick))
     page = tmp_path / "benchmarks.rst"
     generate_pages.write_benchmarks(ROOT / "benchmarks", page)
     text = page.read_text()
     for line in printed.splitlines():  # verbatim, as a literal block
         assert f"   {line}\n" in text
-    assert "commit ``abc1234``" in text and text.count("Not recorded yet") == len(names) - 1
+    assert "commit ``abc1234``" in text and text.count("Not recorded yet") == len(names) - 2
+    assert text.count("Recorded with ``--quick`` at commit") == 1  # a script's options are part of its record
     for name in names:
         assert f"``benchmarks/{name}.py``" in text
