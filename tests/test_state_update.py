@@ -109,3 +109,27 @@ def test_generic_force_laws_step_through_the_block_update(structures):
     np.testing.assert_allclose(fast["u"], dense["u"], rtol=0, atol=1e-10 * np.abs(dense["u"]).max())
     without = simulate.prepare(linear, SLOT, **options).run(200)["u"][:, 0]
     assert np.abs(fast["u"][:, 0] - without).max() > 1e-3 * np.abs(without).max()  # the law acted
+
+
+def test_bearing_contact_and_a_controller_step_through_the_banded_update():
+    # Hertzian ball forces at the bearings and a PD actuator at the holder: forces at points other than the tool
+    # tip, which the banded update adds column by column (and skips while they are zero)
+    from spindlekit.components import Actuator, PDController
+
+    asm = maxmill()
+    for name in ("rear_bearing", "front_bearing"):
+        asm = asm.with_parameters(name, radial_clearance=2e-6)
+    actuator = asm.add(Actuator("actuator", PDController(proportional=2e6, derivative=800.0)))
+    asm.connect(actuator.a, asm.port("holder.b"))
+    linear = simulate.time_structure(asm, SLOT, SLOT.speed_rpm)
+    assert linear.bearings and linear.channels
+    options = dict(revolutions=2, steps_per_revolution=720, slices=1, entry_revolutions=0, axial_depth=0.5e-3)
+    fast = simulate.prepare(linear, SLOT, **options)
+    reference = simulate.prepare(linear, SLOT, state_update="dense", **options)
+    assert fast.arrays["band"] >= 1 and reference.arrays["band"] == -1
+    a = fast.run(400)
+    b = reference.run(400, kernel=step_milling.py_func)
+    for key in ("u", "v", "force", "bearing", "control"):
+        scale = np.abs(b[key]).max()
+        assert scale > 0
+        np.testing.assert_allclose(a[key], b[key], rtol=0, atol=1e-10 * scale)
