@@ -251,6 +251,10 @@ class MeasuredReceptance(Component):
     def parameters(self) -> dict[str, Any]:
         return {"name": self.name, **{k: self._data[k] for k in ("h", "l", "n", "p")}, "y": self._data["y"]}
 
+    def own_lines(self) -> np.ndarray:
+        """The measured lines, Hz."""
+        return self.freqs
+
     def own_receptance(self, freqs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The x-z and y-z blocks ``(n_freq, 2, 2)`` on the lines ``freqs`` (linear interpolation between lines).
 

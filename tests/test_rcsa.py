@@ -313,6 +313,9 @@ def test_measured_spindle_from_uff58_couples_like_the_model_it_was_taken_from(tm
     full.connect(holder.b, full.add(_tool()).a)
     reference = full.fe().frf("tool.b", freqs=FREQS)
     assert worst(rc.frf("tool.b", freqs=FREQS).values, reference.values) < 1e-8
+    # given no lines, the coupling takes the measured ones (the component's own_lines), interpolating nothing
+    default = rc.frf("tool.b")
+    assert np.array_equal(default.freqs, measured.own_lines()) and worst(default.values, reference.values) < 1e-8
     # a coarser measured grid is interpolated onto the lines asked for
     coarse = MeasuredReceptance.from_file("base", _measured_base(tmp_path, np.linspace(1.0, 5000.0, 20001))[0])
     asm2 = sk.Assembly("measured")

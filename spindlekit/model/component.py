@@ -19,7 +19,8 @@ constraint                  :meth:`constraints`                           ``Clam
 joint of a connection       :attr:`fit_length`, :meth:`joint_impedance`   ``JointSpring``
 mass (RCSA check)           :attr:`carries_mass`                          beams, disks, absorbers
 closed-form receptance      :meth:`closed_form`                           ``BeamSegment``, ``Shaft``
-own (measured) receptance   :attr:`measured`, :meth:`own_receptance`      ``MeasuredReceptance``
+own (measured) receptance   :attr:`measured`, :meth:`own_receptance`,     ``MeasuredReceptance``
+                            :meth:`own_lines`
 reduction masters           :meth:`reduction_masters`                     ``Bearing``
 nonlinear time-domain force :meth:`nonlinear_forces`                      Hertzian ``Bearing``
 feedback                    :meth:`feedback_channels`                     ``Actuator``
@@ -198,6 +199,12 @@ class Component:
         instead. Connections to such a component are always cut in receptance
         coupling.
         """
+        return None
+
+    def own_lines(self) -> "np.ndarray | None":
+        """The frequency lines (Hz) :meth:`own_receptance` is known on without interpolation (a measurement's
+        lines), which receptance coupling uses when it is given none; ``None`` for a modelled component or
+        receptances known at any line."""
         return None
 
     # time domain -----------------------------------------------------------------

@@ -251,8 +251,7 @@ class RCSAModel:
     # frequency response -----------------------------------------------------------------
     def _freqs(self, freqs) -> np.ndarray:
         if freqs is None:
-            measured = [s.component.freqs for s in self.substructures
-                        if isinstance(s, MeasuredSubstructure) and getattr(s.component, "freqs", None) is not None]
+            measured = [lines for lines in (s.own_lines() for s in self.substructures) if lines is not None]
             return measured[0] if measured else np.linspace(*DEFAULT_FREQS)
         freqs = np.asarray(freqs, dtype=float)
         if freqs.ndim != 1 or freqs.size == 0 or not np.all(np.isfinite(freqs)) or np.any(freqs < 0):

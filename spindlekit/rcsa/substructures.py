@@ -97,6 +97,10 @@ class Substructure:
     def components(self):
         return self.group.components
 
+    def own_lines(self) -> np.ndarray | None:
+        """The frequency lines its data are known on (measured data), or ``None`` if any line will do."""
+        return None
+
     def receptance(self, points: Sequence[Point], freqs: np.ndarray, method: str = "auto") -> Receptance:
         """Receptances at ``points`` on the lines ``freqs`` (Hz); the last request is cached."""
         points = tuple(points)
@@ -502,6 +506,9 @@ class MeasuredSubstructure(Substructure):
             raise AssemblyError(f"rcsa: measured data couple only at their ports, but substructure '{group.name}' "
                                 "holds more than the measured component")
         self.component = group.parts[0].component
+
+    def own_lines(self) -> np.ndarray | None:
+        return self.component.own_lines()
 
     def _compute(self, points: tuple[Point, ...], freqs: np.ndarray, method: str) -> Receptance:
         for point in points:
