@@ -1,5 +1,6 @@
-"""Ready-built spindles: the library's reference spindles and the thesis's cases read literally."""
+"""Ready-built spindles: the library's reference spindles, the thesis's cases read literally, and a clamped tool."""
 
+from spindlekit.assemblies.clamped_tool import clamped_tool
 from spindlekit.assemblies.drill_spindle import (drill_spindle, drill_spindle_modified, drill_spindle_modified_thesis,
                                                  drill_spindle_thesis)
 from spindlekit.assemblies.maxmill import maxmill
@@ -36,5 +37,5 @@ CATALOGUE = {
     "drill_spindle_modified_thesis": drill_spindle_modified_thesis,
 }
 
-__all__ = ["CATALOGUE", "drill_spindle", "drill_spindle_modified", "drill_spindle_modified_thesis",
+__all__ = ["CATALOGUE", "clamped_tool", "drill_spindle", "drill_spindle_modified", "drill_spindle_modified_thesis",
            "drill_spindle_thesis", "maxmill", "maxmill_thesis"]

@@ -62,12 +62,10 @@ def attach_absorber(assembly: Assembly, site: Site | str | Port | tuple[str, flo
 
     >>> import math
     >>> import numpy as np
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
-    >>> asm = sk.Assembly("tool")
-    >>> tool = BeamSegment("tool", 0.1, 0.012, material=STEEL.replace(loss_factor=0.002), elements=10)
-    >>> collet = asm.connect(Clamp("collet").a, tool.a)
-    >>> asm.tool_tip = tool.b
+    >>> from spindlekit.components import STEEL
+    >>> from spindlekit.assemblies import clamped_tool
+    >>> asm = clamped_tool(0.1, 0.012, elements=10, material=STEEL.replace(loss_factor=0.002), timoshenko=True)
+    >>> tool = asm["tool"]
     >>> first = asm.fe().modal_model(tool.b, ("x",), n_modes=1)
     >>> f1, k1 = first.frequencies[0], first.modal_stiffness("x")[0]
     >>> m1 = k1 / (2 * math.pi * f1) ** 2                      # the first mode's mass at the tip
@@ -101,12 +99,10 @@ class AbsorberDesign:
 
     >>> import math
     >>> import numpy as np
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
-    >>> asm = sk.Assembly("tool")
-    >>> tool = BeamSegment("tool", 0.1, 0.012, material=STEEL.replace(loss_factor=0.002), elements=10)
-    >>> collet = asm.connect(Clamp("collet").a, tool.a)
-    >>> asm.tool_tip = tool.b
+    >>> from spindlekit.components import STEEL
+    >>> from spindlekit.assemblies import clamped_tool
+    >>> asm = clamped_tool(0.1, 0.012, elements=10, material=STEEL.replace(loss_factor=0.002), timoshenko=True)
+    >>> tool = asm["tool"]
     >>> first = asm.fe().modal_model(tool.b, ("x",), n_modes=1)
     >>> f1, k1 = first.frequencies[0], first.modal_stiffness("x")[0]
     >>> m1 = k1 / (2 * math.pi * f1) ** 2                      # the first mode's mass at the tip
@@ -279,12 +275,10 @@ def tune_absorber(
 
     >>> import math
     >>> import numpy as np
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
-    >>> asm = sk.Assembly("tool")
-    >>> tool = BeamSegment("tool", 0.1, 0.012, material=STEEL.replace(loss_factor=0.002), elements=10)
-    >>> collet = asm.connect(Clamp("collet").a, tool.a)
-    >>> asm.tool_tip = tool.b
+    >>> from spindlekit.components import STEEL
+    >>> from spindlekit.assemblies import clamped_tool
+    >>> asm = clamped_tool(0.1, 0.012, elements=10, material=STEEL.replace(loss_factor=0.002), timoshenko=True)
+    >>> tool = asm["tool"]
     >>> first = asm.fe().modal_model(tool.b, ("x",), n_modes=1)
     >>> f1, k1 = first.frequencies[0], first.modal_stiffness("x")[0]
     >>> m1 = k1 / (2 * math.pi * f1) ** 2                      # the first mode's mass at the tip

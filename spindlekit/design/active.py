@@ -95,12 +95,10 @@ def attach_actuator(assembly: Assembly, site: Site | str | Port | tuple[str, flo
     direction):
 
     >>> import numpy as np
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp, PDController
-    >>> asm = sk.Assembly("tool")
-    >>> tool = BeamSegment("tool", 0.1, 0.012, material=STEEL.replace(loss_factor=0.002), elements=10)
-    >>> collet = asm.connect(Clamp("collet").a, tool.a)
-    >>> asm.tool_tip = tool.b
+    >>> from spindlekit.components import STEEL, PDController
+    >>> from spindlekit.assemblies import clamped_tool
+    >>> asm = clamped_tool(0.1, 0.012, elements=10, material=STEEL.replace(loss_factor=0.002), timoshenko=True)
+    >>> tool = asm["tool"]
     >>> from spindlekit.design import attach_actuator, closed_loop_frf
     >>> controlled = attach_actuator(asm, "tool.b", PDController(proportional=1e5))
     >>> sorted(controlled.components), sorted(asm.components)                   # the original is unchanged
@@ -135,12 +133,10 @@ class ClosedLoop:
     closed on the same receptances without rebuilding them:
 
     >>> import numpy as np
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp, PDController
-    >>> asm = sk.Assembly("tool")
-    >>> tool = BeamSegment("tool", 0.1, 0.012, material=STEEL.replace(loss_factor=0.002), elements=10)
-    >>> collet = asm.connect(Clamp("collet").a, tool.a)
-    >>> asm.tool_tip = tool.b
+    >>> from spindlekit.components import STEEL, PDController
+    >>> from spindlekit.assemblies import clamped_tool
+    >>> asm = clamped_tool(0.1, 0.012, elements=10, material=STEEL.replace(loss_factor=0.002), timoshenko=True)
+    >>> tool = asm["tool"]
     >>> from spindlekit.design import ClosedLoop, attach_actuator
     >>> loop = ClosedLoop(attach_actuator(asm, "tool.b", PDController(proportional=1e5)), np.array([0.0, 500.0]))
     >>> fe = asm.fe()
@@ -259,12 +255,10 @@ def closed_loop_lines(assembly: Assembly, metrics: DesignMetrics, stiffness_rang
     spring to ground at its tip, and the lines resolve the peak there:
 
     >>> import numpy as np
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp, PDController
-    >>> asm = sk.Assembly("tool")
-    >>> tool = BeamSegment("tool", 0.1, 0.012, material=STEEL.replace(loss_factor=0.002), elements=10)
-    >>> collet = asm.connect(Clamp("collet").a, tool.a)
-    >>> asm.tool_tip = tool.b
+    >>> from spindlekit.components import STEEL, PDController
+    >>> from spindlekit.assemblies import clamped_tool
+    >>> asm = clamped_tool(0.1, 0.012, elements=10, material=STEEL.replace(loss_factor=0.002), timoshenko=True)
+    >>> tool = asm["tool"]
     >>> from spindlekit.design import DesignMetrics, attach_actuator, closed_loop_frf, closed_loop_lines
     >>> controlled = attach_actuator(asm, "tool.b", PDController(proportional=1e5))
     >>> lines = closed_loop_lines(controlled, DesignMetrics(lines=200), (0.0, 1e5))
@@ -342,12 +336,10 @@ def closed_loop_frf(assembly: Assembly, freqs: np.ndarray, outputs: Sequence[tup
     dynamic stiffness:
 
     >>> import numpy as np
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp, PDController
-    >>> asm = sk.Assembly("tool")
-    >>> tool = BeamSegment("tool", 0.1, 0.012, material=STEEL.replace(loss_factor=0.002), elements=10)
-    >>> collet = asm.connect(Clamp("collet").a, tool.a)
-    >>> asm.tool_tip = tool.b
+    >>> from spindlekit.components import STEEL, PDController
+    >>> from spindlekit.assemblies import clamped_tool
+    >>> asm = clamped_tool(0.1, 0.012, elements=10, material=STEEL.replace(loss_factor=0.002), timoshenko=True)
+    >>> tool = asm["tool"]
     >>> from spindlekit.design import attach_actuator, closed_loop_frf
     >>> freqs = np.array([500.0])
     >>> h = closed_loop_frf(attach_actuator(asm, "tool.b", PDController(derivative=50.0)), freqs).values[0, 0, 0]
@@ -373,12 +365,10 @@ class PDDesign:
     the peak all the way to the bounds of the search:
 
     >>> import numpy as np
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp, PDController
-    >>> asm = sk.Assembly("tool")
-    >>> tool = BeamSegment("tool", 0.1, 0.012, material=STEEL.replace(loss_factor=0.002), elements=10)
-    >>> collet = asm.connect(Clamp("collet").a, tool.a)
-    >>> asm.tool_tip = tool.b
+    >>> from spindlekit.components import STEEL
+    >>> from spindlekit.assemblies import clamped_tool
+    >>> asm = clamped_tool(0.1, 0.012, elements=10, material=STEEL.replace(loss_factor=0.002), timoshenko=True)
+    >>> tool = asm["tool"]
     >>> from spindlekit.design import DesignMetrics, tune_pd
     >>> design = tune_pd(asm, "tool.b", objective="peak_compliance", metrics=DesignMetrics(lines=200),
     ...                  proportional_bounds=(0.0, 1e5), derivative_bounds=(0.0, 100.0), popsize=6, maxiter=30, seed=0)
@@ -478,12 +468,10 @@ def tune_pd(
     See :class:`PDDesign`; the returned assembly carries the controller found:
 
     >>> import numpy as np
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp, PDController
-    >>> asm = sk.Assembly("tool")
-    >>> tool = BeamSegment("tool", 0.1, 0.012, material=STEEL.replace(loss_factor=0.002), elements=10)
-    >>> collet = asm.connect(Clamp("collet").a, tool.a)
-    >>> asm.tool_tip = tool.b
+    >>> from spindlekit.components import STEEL
+    >>> from spindlekit.assemblies import clamped_tool
+    >>> asm = clamped_tool(0.1, 0.012, elements=10, material=STEEL.replace(loss_factor=0.002), timoshenko=True)
+    >>> tool = asm["tool"]
     >>> from spindlekit.design import DesignMetrics, tune_pd
     >>> design = tune_pd(asm, "tool.b", objective="peak_compliance", metrics=DesignMetrics(lines=200),
     ...                  proportional_bounds=(0.0, 1e5), derivative_bounds=(0.0, 100.0), popsize=6, maxiter=30, seed=0)

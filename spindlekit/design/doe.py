@@ -196,17 +196,8 @@ def anova(levels: np.ndarray, response: np.ndarray, names: Sequence[str], *, res
     is a sum of the factors' effects: its ANOVA has no residual, and the
     shares are those of the two terms' variances:
 
-    >>> import math
     >>> import numpy as np
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
-    >>> def tool(overhang=0.1, diameter=0.012):
-    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
-    ...     asm = sk.Assembly("tool")
-    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
-    ...     asm.connect(Clamp("collet").a, beam.a)
-    ...     asm.tool_tip = beam.b
-    ...     return asm
+    >>> from spindlekit.assemblies import clamped_tool as tool  # its tip stiffness is 3 E I / L^3 exactly
     >>> from spindlekit.design import DesignMetrics, TaguchiDesign, run_taguchi
     >>> design = TaguchiDesign({"overhang": (0.06, 0.08, 0.1), "diameter": (0.01, 0.012, 0.016)})
     >>> study = run_taguchi(tool, design, DesignMetrics(names=("static_stiffness",)), executor="serial")
@@ -316,16 +307,7 @@ class ResponseTable:
     and the overhang's ``60 log10(100 / 60)`` dB:
 
     >>> import math
-    >>> import numpy as np
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
-    >>> def tool(overhang=0.1, diameter=0.012):
-    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
-    ...     asm = sk.Assembly("tool")
-    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
-    ...     asm.connect(Clamp("collet").a, beam.a)
-    ...     asm.tool_tip = beam.b
-    ...     return asm
+    >>> from spindlekit.assemblies import clamped_tool as tool  # its tip stiffness is 3 E I / L^3 exactly
     >>> from spindlekit.design import DesignMetrics, TaguchiDesign, run_taguchi
     >>> design = TaguchiDesign({"overhang": (0.06, 0.08, 0.1), "diameter": (0.01, 0.012, 0.016)})
     >>> study = run_taguchi(tool, design, DesignMetrics(names=("static_stiffness",)), executor="serial")
@@ -398,16 +380,8 @@ class TaguchiStudy:
     --------
 
     >>> import math
-    >>> import numpy as np
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
-    >>> def tool(overhang=0.1, diameter=0.012):
-    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
-    ...     asm = sk.Assembly("tool")
-    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
-    ...     asm.connect(Clamp("collet").a, beam.a)
-    ...     asm.tool_tip = beam.b
-    ...     return asm
+    >>> from spindlekit.components import STEEL
+    >>> from spindlekit.assemblies import clamped_tool as tool  # its tip stiffness is 3 E I / L^3 exactly
     >>> from spindlekit.design import DesignMetrics, TaguchiDesign, run_taguchi
     >>> design = TaguchiDesign({"overhang": (0.06, 0.08, 0.1), "diameter": (0.01, 0.012, 0.016)})
     >>> study = run_taguchi(tool, design, DesignMetrics(names=("static_stiffness",)), executor="serial")
@@ -455,17 +429,7 @@ def run_taguchi(
     --------
     See :class:`TaguchiStudy`; the runs follow the array's rows:
 
-    >>> import math
-    >>> import numpy as np
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
-    >>> def tool(overhang=0.1, diameter=0.012):
-    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
-    ...     asm = sk.Assembly("tool")
-    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
-    ...     asm.connect(Clamp("collet").a, beam.a)
-    ...     asm.tool_tip = beam.b
-    ...     return asm
+    >>> from spindlekit.assemblies import clamped_tool as tool  # its tip stiffness is 3 E I / L^3 exactly
     >>> from spindlekit.design import DesignMetrics, TaguchiDesign, run_taguchi
     >>> design = TaguchiDesign({"overhang": (0.06, 0.08, 0.1), "diameter": (0.01, 0.012, 0.016)})
     >>> study = run_taguchi(tool, design, DesignMetrics(names=("static_stiffness",)), executor="serial")

@@ -165,13 +165,11 @@ class DesignMetrics:
     FE model's, and its dynamic stiffness (eq. 3.94) that of the first mode,
     ``eta k_1`` (``Im H = -1 / (eta k_1)`` at resonance):
 
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
+    >>> from spindlekit.components import STEEL
     >>> from spindlekit.design import DesignMetrics
-    >>> asm = sk.Assembly("tool")
-    >>> tool = BeamSegment("tool", 0.1, 0.012, material=STEEL.replace(loss_factor=0.002), elements=10)
-    >>> collet = asm.connect(Clamp("collet").a, tool.a)
-    >>> asm.tool_tip = tool.b
+    >>> from spindlekit.assemblies import clamped_tool
+    >>> asm = clamped_tool(0.1, 0.012, elements=10, material=STEEL.replace(loss_factor=0.002), timoshenko=True)
+    >>> tool = asm["tool"]
     >>> values = DesignMetrics(names=("fundamental_frequency", "static_stiffness", "dynamic_stiffness")).evaluate(asm)
     >>> fe = asm.fe()
     >>> k1 = fe.modal_model(tool.b, ("x",), n_modes=1).modal_stiffness("x")[0]

@@ -79,15 +79,8 @@ class DesignOptimum:
     and thickest, at ``3 E I / L^3``:
 
     >>> import math
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
-    >>> def tool(overhang=0.1, diameter=0.012):
-    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
-    ...     asm = sk.Assembly("tool")
-    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
-    ...     asm.connect(Clamp("collet").a, beam.a)
-    ...     asm.tool_tip = beam.b
-    ...     return asm
+    >>> from spindlekit.components import STEEL
+    >>> from spindlekit.assemblies import clamped_tool as tool  # its tip stiffness is 3 E I / L^3 exactly
     >>> from spindlekit.design import DesignMetrics, optimize_design
     >>> best = optimize_design(tool, {}, "static_stiffness", metrics=DesignMetrics(names=("static_stiffness",)),
     ...                        choices={"overhang": (0.06, 0.08, 0.1), "diameter": (0.01, 0.012)},
@@ -203,16 +196,7 @@ def optimize_design(
     See :class:`DesignOptimum`; every generation's best is in the history,
     which never gets worse:
 
-    >>> import math
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
-    >>> def tool(overhang=0.1, diameter=0.012):
-    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
-    ...     asm = sk.Assembly("tool")
-    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
-    ...     asm.connect(Clamp("collet").a, beam.a)
-    ...     asm.tool_tip = beam.b
-    ...     return asm
+    >>> from spindlekit.assemblies import clamped_tool as tool  # its tip stiffness is 3 E I / L^3 exactly
     >>> from spindlekit.design import DesignMetrics, optimize_design
     >>> best = optimize_design(tool, {}, "static_stiffness", metrics=DesignMetrics(names=("static_stiffness",)),
     ...                        choices={"overhang": (0.06, 0.08, 0.1), "diameter": (0.01, 0.012)},

@@ -55,15 +55,8 @@ class DesignFamily:
     stays as it was:
 
     >>> import math
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
-    >>> def tool(overhang=0.1, diameter=0.012):
-    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
-    ...     asm = sk.Assembly("tool")
-    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
-    ...     asm.connect(Clamp("collet").a, beam.a)
-    ...     asm.tool_tip = beam.b
-    ...     return asm
+    >>> from spindlekit.components import STEEL
+    >>> from spindlekit.assemblies import clamped_tool as tool  # its tip stiffness is 3 E I / L^3 exactly
     >>> def euler(overhang, diameter):
     ...     return 3 * STEEL.youngs_modulus * math.pi * diameter**4 / 64 / overhang**3
     >>> from spindlekit.design import DesignFamily
@@ -159,15 +152,8 @@ class SweepResult:
     --------
 
     >>> import math
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
-    >>> def tool(overhang=0.1, diameter=0.012):
-    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
-    ...     asm = sk.Assembly("tool")
-    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
-    ...     asm.connect(Clamp("collet").a, beam.a)
-    ...     asm.tool_tip = beam.b
-    ...     return asm
+    >>> from spindlekit.components import STEEL
+    >>> from spindlekit.assemblies import clamped_tool as tool  # its tip stiffness is 3 E I / L^3 exactly
     >>> def euler(overhang, diameter):
     ...     return 3 * STEEL.youngs_modulus * math.pi * diameter**4 / 64 / overhang**3
     >>> from spindlekit.design import DesignMetrics, sweep
@@ -292,15 +278,8 @@ def evaluate_points(
     Halving the overhang stiffens the tip eightfold (``L^-3``):
 
     >>> import math
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
-    >>> def tool(overhang=0.1, diameter=0.012):
-    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
-    ...     asm = sk.Assembly("tool")
-    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
-    ...     asm.connect(Clamp("collet").a, beam.a)
-    ...     asm.tool_tip = beam.b
-    ...     return asm
+    >>> from spindlekit.components import STEEL
+    >>> from spindlekit.assemblies import clamped_tool as tool  # its tip stiffness is 3 E I / L^3 exactly
     >>> def euler(overhang, diameter):
     ...     return 3 * STEEL.youngs_modulus * math.pi * diameter**4 / 64 / overhang**3
     >>> from spindlekit.design import DesignMetrics, evaluate_points
@@ -352,15 +331,8 @@ def sweep(
     against ``3 E I / L^3``:
 
     >>> import math
-    >>> import spindlekit as sk
-    >>> from spindlekit.components import STEEL, BeamSegment, Clamp
-    >>> def tool(overhang=0.1, diameter=0.012):
-    ...     # an Euler-Bernoulli tool in a rigid collet: its tip stiffness is 3 E I / L^3 exactly
-    ...     asm = sk.Assembly("tool")
-    ...     beam = BeamSegment("tool", overhang, diameter, elements=8, shear_coefficient=math.inf, rotary_inertia=False)
-    ...     asm.connect(Clamp("collet").a, beam.a)
-    ...     asm.tool_tip = beam.b
-    ...     return asm
+    >>> from spindlekit.components import STEEL
+    >>> from spindlekit.assemblies import clamped_tool as tool  # its tip stiffness is 3 E I / L^3 exactly
     >>> def euler(overhang, diameter):
     ...     return 3 * STEEL.youngs_modulus * math.pi * diameter**4 / 64 / overhang**3
     >>> from spindlekit.design import DesignMetrics, sweep
